@@ -1,0 +1,64 @@
+# tripod: developer entry points.  `make demo` and `make test` create .venv when it is missing.
+#
+#   make demo          forces along the packaging move, the figures, the controller comparison
+#   make test          ruff, then the whole pytest suite
+#   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
+#   make clean         caches and build artefacts (keeps .venv and docs/figures)
+#   make distclean     clean, and remove .venv
+
+PY ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+STAMP := $(VENV)/.installed
+# A CPU build of torch 2.13.0 lies on the development and CI machines; installing it first keeps
+# pip from resolving `torch` (from the rl extra) to a CUDA build of several GB.
+TORCH_PIN ?= torch==2.13.0
+FIGURES_DIR ?= docs/figures
+
+.PHONY: all demo demo-forces demo-figures demo-control test lint pytest bench clean distclean \
+	venv params-md
+
+all: test
+
+venv: $(STAMP)
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/pip install $(TORCH_PIN)
+	$(BIN)/pip install -e '.[rl,dev]'
+	touch $@
+
+demo: demo-forces demo-figures demo-control
+
+demo-forces: $(STAMP)
+	$(BIN)/tripod forces --model full --tau 3.2 --samples 33
+
+demo-figures: $(STAMP)
+	$(BIN)/tripod figures --out $(FIGURES_DIR)
+
+# The comparison of controllers (SPEC sections 5 and 6). Not written yet: the lead fills in this
+# recipe. Until then it says so and does nothing.
+demo-control: $(STAMP)
+	@echo "demo-control: the controller comparison is not implemented yet (nothing run)."
+
+test: lint pytest
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+pytest: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/dynamics_speed.py
+
+# The parameter table of README.md, regenerated from tripod.parameters.PARAMETER_INFO.
+params-md: $(STAMP)
+	@$(BIN)/python -m tripod.cli params --markdown
+
+clean:
+	rm -rf build dist *.egg-info .pytest_cache .ruff_cache .hypothesis .coverage htmlcov
+	find . -path ./$(VENV) -prune -o -name __pycache__ -type d -print -exec rm -rf {} +
+
+distclean: clean
+	rm -rf $(VENV)

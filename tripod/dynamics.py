@@ -1,0 +1,303 @@
+"""Constrained forward and inverse dynamics of a tree model closed by loops and couplings.
+
+Equations (SI; q, v, a in the model's order):
+
+    M(q) a + b(q, v) = S^T u - D v + J(q)^T lambda        (motion, friction D = diag(xi on rods))
+    J(q) a + gamma(q, v) = 0                               (second derivative of phi(q) = 0)
+
+``phi`` stacks, for each spherical loop, p_predecessor - p_successor in the world frame (3 rows,
+m) and, for each azimuth coupling, q_joint - atan2(p.(a x r), p.r) (1 row, rad). ``u`` are the
+actuator efforts (N on the rods, N m on the servos) on the actuated coordinates ``S``.
+
+* Forward dynamics: Pinocchio's KKT solver ``pin.forwardDynamics(model, data, q, v, tau, J,
+  gamma)`` (C++), which handles the custom coupling row; for models with loops only
+  :meth:`ConstrainedDynamics.forward_pinocchio` uses ``pin.constraintDynamics`` on the same
+  constraints, and the two are cross-checked in the tests.
+* Inverse dynamics: Pinocchio has none for closed chains; with ``tau_id = rnea(q, v, a) + D v`` the
+  square linear system ``[S^T  J^T] [u; lambda] = tau_id`` gives the efforts and the multipliers
+  (``nu + nc = nv`` for the tripod: 6 + 10 = 16 full, 3 + 9 = 12 reduced).
+
+Baumgarte stabilisation (for simulation) replaces gamma by gamma + 2 zeta w J v + w^2 phi(q),
+i.e. Kd = 2 zeta w and Kp = w^2, so that the constraint error obeys e'' + Kd e' + Kp e = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import eigenpy
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import SingularPoseError, TripodError
+
+__all__ = [
+    "ConstraintRowSpec",
+    "ConstrainedDynamics",
+    "ForwardDynamicsResult",
+    "InverseDynamicsResult",
+    "InconsistentMotionError",
+]
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+#: Reciprocal condition number below which [S^T J^T] is treated as singular.
+RCOND_MIN = 1e-12
+
+
+class InconsistentMotionError(TripodError, ValueError):
+    """A motion (q, v, a) passed to inverse dynamics violates J a + gamma = 0."""
+
+
+@dataclass(frozen=True)
+class ConstraintRowSpec:
+    """The constraints of a closed chain, by frame ids of the model they were built for.
+
+    Attributes:
+        loops: ((predecessor_frame_id, successor_frame_id), ...) of the spherical loops.
+        couplings: ((joint_q_index, point_frame_id, axis(3,), reference(3,)), ...) of the azimuth
+            couplings.
+    """
+
+    loops: tuple[tuple[int, int], ...]
+    couplings: tuple[tuple[int, int, np.ndarray, np.ndarray], ...] = ()
+
+    @property
+    def dim(self) -> int:
+        """Number of constraint rows."""
+        return 3 * len(self.loops) + len(self.couplings)
+
+
+@dataclass(frozen=True)
+class ForwardDynamicsResult:
+    """Result of :meth:`ConstrainedDynamics.forward`.
+
+    Attributes:
+        a: Accelerations (nv,), m/s^2 or rad/s^2.
+        lambda_: Multipliers (nc,): N for loop rows (world frame, force on the predecessor side),
+            N m for coupling rows.
+        generalized_constraint_force: J^T lambda (nv,), N or N m.
+    """
+
+    a: np.ndarray
+    lambda_: np.ndarray
+    generalized_constraint_force: np.ndarray
+
+
+@dataclass(frozen=True)
+class InverseDynamicsResult:
+    """Result of :meth:`ConstrainedDynamics.inverse`.
+
+    Attributes:
+        u: Actuator efforts (nu,) on the actuated coordinates (friction included), N or N m.
+        lambda_: Multipliers (nc,), as in :class:`ForwardDynamicsResult`.
+        generalized_constraint_force: J^T lambda (nv,).
+        consistency: |J a + gamma|_inf of the given motion (m/s^2 or rad/s^2).
+    """
+
+    u: np.ndarray
+    lambda_: np.ndarray
+    generalized_constraint_force: np.ndarray
+    consistency: float
+
+
+class ConstrainedDynamics:
+    """Forward and inverse dynamics of ``model`` under the constraints ``rows``.
+
+    Args:
+        model: Pinocchio model (1-DoF joints).
+        rows: The constraints, see :class:`ConstraintRowSpec`.
+        actuated: v-indices of the actuated coordinates, in the order of ``u``.
+        friction: Viscous coefficient per v-index (nv,), N s/m or N m s/rad.
+    """
+
+    def __init__(self, model: pin.Model, rows: ConstraintRowSpec, actuated, friction):
+        self.model = model
+        self.data = model.createData()
+        self.rows = rows
+        self.actuated = np.asarray(actuated, dtype=int)
+        self.friction = np.asarray(friction, dtype=float).copy()
+        nv, nu, nc = model.nv, len(self.actuated), rows.dim
+        self.nv, self.nu, self.nc = nv, nu, nc
+        self.S = np.zeros((nu, nv))
+        self.S[np.arange(nu), self.actuated] = 1.0
+        self._zero = np.zeros(nv)
+        self._A = np.zeros((nv, nu + nc))
+        self._A[:, :nu] = self.S.T
+        # Pinocchio-native constraint models for the loops (used by forward_pinocchio).
+        self._cms = pin.StdVec_RigidConstraintModel()
+        for fp, fs in rows.loops:
+            f1, f2 = model.frames[fp], model.frames[fs]
+            cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model, f1.parentJoint,
+                                          f1.placement, f2.parentJoint, f2.placement, _LWA)
+            self._cms.append(cm)
+        self._cds = pin.StdVec_RigidConstraintData()
+        for cm in self._cms:
+            self._cds.append(cm.createData())
+        self._cdata = model.createData()  # separate data: forwardDynamics resizes lambda_c
+        pin.initConstraintDynamics(model, self._cdata, self._cms, self._cds)
+        self._prox = pin.ProximalSettings(1e-14, 1e-12, 10)
+        self._J = np.zeros((nc, nv))
+        self._gamma = np.zeros(nc)
+        self._setup_frames()
+
+    # --- constraint kinematics ---------------------------------------------------------------
+    def _setup_frames(self) -> None:
+        """Deduplicate the frames the rows use (the three successor frames of the tripod are one
+        point, M) so that each Jacobian and drift is computed once per call."""
+        frames: list[int] = []
+        key_of: dict[tuple, int] = {}
+
+        def slot(fid: int) -> int:
+            f = self.model.frames[fid]
+            key = (f.parentJoint, tuple(np.round(f.placement.homogeneous.ravel(), 15)))
+            if key not in key_of:
+                key_of[key] = len(frames)
+                frames.append(fid)
+            return key_of[key]
+
+        self._loop_slots = [(slot(fp), slot(fs)) for fp, fs in self.rows.loops]
+        self._coupling_slots = [
+            (jq, slot(fid), np.asarray(axis, float), np.asarray(ref, float),
+             np.cross(np.asarray(axis, float), np.asarray(ref, float)))
+            for jq, fid, axis, ref in self.rows.couplings]
+        self._frames = frames
+
+    def residual(self, q) -> np.ndarray:
+        """phi(q) (nc,): m for loop rows, rad for coupling rows; 0 on the constraint manifold."""
+        model, data = self.model, self.data
+        pin.framesForwardKinematics(model, data, q)
+        out = np.empty(self.nc)
+        k = 0
+        for fp, fs in self.rows.loops:
+            out[k:k + 3] = data.oMf[fp].translation - data.oMf[fs].translation
+            k += 3
+        for jq, fid, axis, ref in self.rows.couplings:
+            p = data.oMf[fid].translation
+            out[k] = q[jq] - np.arctan2(p @ np.cross(axis, ref), p @ ref)
+            k += 1
+        return out
+
+    def _jacobian(self, q, v=None, drift: bool = False):
+        """J (nc, nv) and, with ``drift``, gamma (nc,). Leaves the joint Jacobians and, with
+        ``drift``, the kinematics of (q, v, 0) in ``self.data``."""
+        model, data = self.model, self.data
+        if drift:
+            pin.forwardKinematics(model, data, q, v, self._zero)
+            pin.computeJointJacobians(model, data)
+        else:
+            pin.computeJointJacobians(model, data, q)
+        Jf = [pin.getFrameJacobian(model, data, fid, _LWA)[:3] for fid in self._frames]
+        J = self._J
+        k = 0
+        for sp, ss in self._loop_slots:
+            np.subtract(Jf[sp], Jf[ss], out=J[k:k + 3])
+            k += 3
+        if not drift and not self._coupling_slots:
+            return J, None
+        gamma = self._gamma
+        af = ([pin.getFrameClassicalAcceleration(model, data, fid, _LWA).linear
+               for fid in self._frames] if drift else None)
+        if drift:
+            k = 0
+            for sp, ss in self._loop_slots:
+                gamma[k:k + 3] = af[sp] - af[ss]
+                k += 3
+        for jq, sl, _axis, ref, b in self._coupling_slots:
+            Jp = Jf[sl]
+            p = data.oMi[model.frames[self._frames[sl]].parentJoint].act(
+                model.frames[self._frames[sl]].placement).translation
+            s, c = p @ b, p @ ref
+            r2 = s * s + c * c
+            J[k] = -(c * (b @ Jp) - s * (ref @ Jp)) / r2
+            J[k, jq] += 1.0
+            if drift:
+                # theta = atan2(s, c); dtheta = (c ds - s dc)/r2; ddtheta at a = 0:
+                dp = Jp @ v
+                a0 = af[sl]
+                ds, dc = dp @ b, dp @ ref
+                num = c * ds - s * dc
+                gamma[k] = -((c * (a0 @ b) - s * (a0 @ ref)) / r2
+                             - 2.0 * num * (s * ds + c * dc) / r2**2)
+            k += 1
+        return J, (gamma if drift else None)
+
+    def jacobian_drift(self, q, v) -> tuple[np.ndarray, np.ndarray]:
+        """The constraint Jacobian J (nc, nv) and drift gamma = dJ/dt v (nc,) at (q, v) (copies).
+
+        Leaves ``self.data`` with the forward kinematics of (q, v, 0) and the joint Jacobians.
+        """
+        J, gamma = self._jacobian(q, v, drift=True)
+        return J.copy(), gamma.copy()
+
+    # --- forward dynamics --------------------------------------------------------------------
+    def forward(self, q, v, u, *, baumgarte: tuple[float, float] | None = None
+                ) -> ForwardDynamicsResult:
+        """Accelerations and multipliers for efforts ``u`` (nu,) by Pinocchio's KKT solver.
+
+        Args:
+            baumgarte: ``(Kp, Kd)`` in 1/s^2 and 1/s to stabilise drift (simulation); ``None``
+                for the exact index-1 dynamics.
+        """
+        J, gamma = self._jacobian(q, v, drift=True)
+        if baumgarte is not None:
+            kp, kd = baumgarte
+            gamma = gamma + kd * (J @ v) + kp * self.residual(q)
+        tau = self.S.T @ u - self.friction * v
+        a = pin.forwardDynamics(self.model, self.data, q, v, tau, J, gamma, 0.0)
+        lam = self.data.lambda_c.copy()
+        if not math.isfinite(a.sum()):
+            raise SingularPoseError("forward dynamics gave a non-finite acceleration: the "
+                                    "constraint Jacobian is rank-deficient at this pose",
+                                    measure=0.0, threshold=0.0)
+        return ForwardDynamicsResult(a.copy(), lam, J.T @ lam)
+
+    def forward_pinocchio(self, q, v, u) -> np.ndarray:
+        """Accelerations by ``pin.constraintDynamics`` (loops only; couplings are ignored).
+
+        The independent second route for models without couplings (the reduced tripod).
+        """
+        if self.rows.couplings:
+            raise TripodError("forward_pinocchio handles loops only; this model has couplings")
+        tau = self.S.T @ u - self.friction * v
+        return pin.constraintDynamics(self.model, self._cdata, q, v, tau, self._cms, self._cds,
+                                      self._prox).copy()
+
+    # --- inverse dynamics --------------------------------------------------------------------
+    def inverse(self, q, v, a, *, check: bool = True, tol: float = 1e-6) -> InverseDynamicsResult:
+        """Efforts and multipliers that produce the consistent motion (q, v, a).
+
+        Solves [S^T J^T] [u; lambda] = rnea(q, v, a) + D v (LU with partial pivoting).
+
+        Args:
+            check: Verify J a + gamma = 0 first (costs the drift terms).
+            tol: Largest accepted |J a + gamma|_inf relative to 1 + |J a|_inf + |gamma|_inf.
+
+        Raises:
+            InconsistentMotionError: ``a`` violates the constraints by more than ``tol``.
+            SingularPoseError: the system is singular (the actuated coordinates do not determine
+                the pose).
+        """
+        J, gamma = self._jacobian(q, v, drift=check)
+        err = float("nan")
+        if check:
+            Ja = J @ a
+            err = float(np.abs(Ja + gamma).max())
+            scale = 1.0 + float(np.abs(Ja).max()) + float(np.abs(gamma).max())
+            if err > tol * scale:
+                raise InconsistentMotionError(
+                    f"the motion violates the constraints: |J a + gamma|_inf = {err:.3e} exceeds "
+                    f"{tol:.1e} x {scale:.3g}; derive (q, v, a) from a point trajectory "
+                    "(Tripod.state_from_point)")
+        tau = pin.rnea(self.model, self.data, q, v, a) + self.friction * v
+        A = self._A
+        A[:, self.nu:] = J.T
+        lu = eigenpy.PartialPivLU(A)
+        rcond = lu.rcond()
+        if not rcond > RCOND_MIN:
+            raise SingularPoseError(
+                f"inverse dynamics is singular at this pose: rcond([S^T J^T]) = {rcond:.2e} < "
+                f"{RCOND_MIN:.0e}", measure=float(rcond), threshold=RCOND_MIN)
+        x = lu.solve(tau)
+        lam = x[self.nu:]
+        return InverseDynamicsResult(x[:self.nu], lam, J.T @ lam, err)
