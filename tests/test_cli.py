@@ -149,6 +149,26 @@ def test_forces_json_equal_the_api_at_the_same_times(model):
         assert ref["servo_torques"] is None
 
 
+@pytest.mark.parametrize("model", ["reduced", "full"])
+def test_forces_json_reproduced_by_the_independent_lagrange_route(model):
+    """``tripod forces --model M --tau 3.2 --samples 33 --json`` is reproduced by Lagrange's
+    equations derived symbolically without Pinocchio (tests/reference_models.py): the forces
+    agree to 1e-9 N (round-off of the two solves is ~1e-12 N on ~1e2 N) and, for ``full``, the
+    servo torques to 1e-10 N m."""
+    from reference_models import ReferenceTripod, packaging_trajectory
+
+    data, _ = _forces_json(model, 3.2, 33)
+    params = Parameters()
+    ref = ReferenceTripod(model, params)
+    p, dp, ddp = packaging_trajectory(params, np.asarray(data["t"]))
+    for k in range(33):
+        r = ref.inverse_dynamics(p[k], dp[k], ddp[k])
+        np.testing.assert_allclose(data["F"][k], r.F, atol=1e-9)
+        np.testing.assert_allclose(data["l"][k], r.lengths, atol=1e-12)
+        if model == "full":
+            np.testing.assert_allclose(data["servo_torques"][k], r.servo_torques, atol=1e-10)
+
+
 def test_forces_warn_when_the_move_is_too_fast():
     """--tau 1.0 exceeds the LA36 rod speed: an ActuatorLimitWarning, exit code still 0."""
     obj, messages = _forces_json("reduced", 1.0, 33)

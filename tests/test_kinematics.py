@@ -191,3 +191,21 @@ def test_singularity_measure_and_singular_pose():
 def test_singularity_measure_at_packaging_start_is_well_conditioned():
     """The packaging start pose is far from singular (measure > 0.05; measured 0.164)."""
     assert kin.singularity_measure(kin.length_jacobian(P, [0.0347, 0.0696, 0.868])) > 0.05
+
+
+def test_near_singular_point_warns():
+    """check_point warns (NearSingularWarning) between the singular and near-singular
+    thresholds: with a long-legged variant M can sit close to the base plane."""
+    import warnings
+
+    from tripod.exceptions import NearSingularWarning
+
+    low = Parameters(l0=0.30, stroke=0.2, cardan_limit=1.5697)
+    p = [0.0, 0.0, 0.002]  # measure 6.7e-3, legs 89.6 deg from vertical
+    m = kin.singularity_measure(kin.length_jacobian(low, p))
+    assert kin.SINGULARITY_THRESHOLD < m < kin.NEAR_SINGULARITY_THRESHOLD
+    with pytest.warns(NearSingularWarning, match="near a singularity"):
+        kin.check_point(low, p)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        kin.check_point(P, [0.0347, 0.0696, 0.868])

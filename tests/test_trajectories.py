@@ -81,7 +81,7 @@ WAYPOINTS = np.array([P_START, (0.10, 0.05, 0.95), (0.15, -0.02, 1.00), (0.05, -
 
 CATALOGUE = {
     "packaging": (lambda: PackagingParabola.from_params(Parameters()), P_START, P_END),
-    "packaging_lift": (lambda: PackagingParabola.from_params(lift=0.05), P_START, P_END),
+    "packaging_lift": (lambda: PackagingParabola.from_params(lift=0.02), P_START, P_END),
     "packaging_quintic": (lambda: PackagingParabola.from_params(time_law="quintic"), P_START,
                           P_END),
     "point_to_point": (lambda: PointToPoint(start=P_START, end=(-0.05, 0.0, 1.0), duration=2.0,
@@ -130,9 +130,9 @@ CATALOGUE = {
     "helix": (lambda: SpatialCurve(r=_helix, dr=_dhelix, ddr=_ddhelix, lam_start=0.0,
                                    lam_end=2 * math.pi, duration=4.0),
               tuple(_helix(0.0)), tuple(_helix(2 * math.pi))),
-    "spline_cubic": (lambda: SpatialCurve.through_waypoints(WAYPOINTS, duration=4.0, degree=3),
+    "spline_cubic": (lambda: SpatialCurve.through_waypoints(WAYPOINTS, duration=6.0, degree=3),
                      tuple(WAYPOINTS[0]), tuple(WAYPOINTS[-1])),
-    "spline_quintic": (lambda: SpatialCurve.through_waypoints(WAYPOINTS, duration=4.0, degree=5,
+    "spline_quintic": (lambda: SpatialCurve.through_waypoints(WAYPOINTS, duration=6.0, degree=5,
                                                               gripper=(0.0, 0.2, -0.5)),
                        tuple(WAYPOINTS[0]), tuple(WAYPOINTS[-1])),
     "gripper_reorientation": (lambda: GripperReorientation(point=(0.0347, 0.0696, 0.95),
@@ -198,8 +198,8 @@ def test_velocity_and_acceleration_match_finite_differences(entry):
                                   lambda x: traj.sample_many(x)[1],
                                   lambda x: traj.sample_many(x)[2], T)
     if name != "gripper_reorientation":  # M moves: the bound must be far below the signal
-        print(name, bv / vmax, ba / amax)
-        assert bv < 1e-4 * vmax and ba < 1e-2 * amax, (bv, vmax, ba, amax)
+        # the cubic spline's knots (p'''' a jump) give the loosest bound: 1.1 % of max|ddp|
+        assert bv < 1e-4 * vmax and ba < 2e-2 * amax, (bv, vmax, ba, amax)
 
 
 def test_gripper_rates_match_finite_differences(entry):
@@ -455,8 +455,10 @@ def test_inclined_line_random(start, length, elevation, azimuth, duration, law):
     rel = traj.sample_many(traj.times(21))[0] - np.asarray(start)
     normal = np.array([-math.sin(azimuth), math.cos(azimuth), 0.0])  # of the vertical plane
     np.testing.assert_allclose(rel @ normal, 0.0, atol=1e-12)
-    horiz = np.hypot(rel[:, 0], rel[:, 1])
-    np.testing.assert_allclose(-rel[:, 2], horiz * math.tan(elevation), atol=1e-9)
+    h = rel[:, :2] @ np.array([math.cos(azimuth), math.sin(azimuth)])  # along the plane
+    assert np.all(h * math.cos(elevation) >= -1e-12)  # heading +azimuth, not the opposite
+    np.testing.assert_allclose(-rel[:, 2] * math.cos(elevation), h * math.sin(elevation),
+                               atol=1e-12)  # rise / run = tan(elevation)
 
 
 @settings(max_examples=40, deadline=None)
@@ -539,7 +541,7 @@ def _time_of_sigma(traj, sigma):
 @pytest.mark.parametrize("degree", [3, 5])
 def test_spline_interpolates_the_waypoints_and_is_c2(degree):
     """The spline passes through every waypoint; p, dp, ddp are continuous across the knots."""
-    traj = SpatialCurve.through_waypoints(WAYPOINTS, duration=4.0, degree=degree)
+    traj = SpatialCurve.through_waypoints(WAYPOINTS, duration=6.0, degree=degree)
     assert traj.degree == degree
     L = traj.knots[-1]
     np.testing.assert_allclose(traj.knots[1:] - traj.knots[:-1],
@@ -548,22 +550,38 @@ def test_spline_interpolates_the_waypoints_and_is_c2(degree):
         t = _time_of_sigma(traj, traj.knots[k] / L)
         np.testing.assert_allclose(traj.sample(t).p, w, atol=1e-12)
         if 0 < k < len(WAYPOINTS) - 1:
+            # across the knot in 2 eps: a smooth quantity changes by <= 2 eps max|derivative|
+            # (|dp| < 0.3 m/s, |ddp| < 1.2 m/s^2, |p'''| < 20 m/s^3 here); a kink or jump of
+            # the spline would be O(0.1) in dp or ddp.
             eps = 1e-7
             lo, hi = traj.sample(t - eps), traj.sample(t + eps)
-            np.testing.assert_allclose(lo.p, hi.p, atol=1e-8)
-            np.testing.assert_allclose(lo.dp, hi.dp, atol=1e-7)
-            np.testing.assert_allclose(lo.ddp, hi.ddp, atol=1e-5)  # jump-free (ddp ~ 0.1 m/s^2)
+            np.testing.assert_allclose(lo.p, hi.p, rtol=0, atol=2 * eps * 0.3)
+            np.testing.assert_allclose(lo.dp, hi.dp, rtol=0, atol=2 * eps * 1.2)
+            np.testing.assert_allclose(lo.ddp, hi.ddp, rtol=0, atol=2 * eps * 20)
 
 
-@pytest.mark.parametrize("degree", [3, 5])
-def test_two_point_spline_is_the_straight_line(degree):
-    """A natural spline through two points is the segment: identical to PointToPoint."""
+def test_two_point_spline_is_the_straight_line():
+    """A natural cubic through two points is the segment (= PointToPoint); a quintic is refused."""
     a, b = (0.0, 0.05, 0.9), (0.1, -0.05, 1.0)
-    spl = SpatialCurve.through_waypoints([a, b], duration=1.5, degree=degree)
+    spl = SpatialCurve.through_waypoints([a, b], duration=1.5, degree=3)
     ptp = PointToPoint(start=a, end=b, duration=1.5)
     t = spl.times(33)
-    for x, y in zip(spl.sample_many(t), ptp.sample_many(t)):
+    for x, y in zip(spl.sample_many(t), ptp.sample_many(t), strict=True):
         np.testing.assert_allclose(x, y, atol=1e-12)
+    with pytest.raises(ParameterError, match="at least 3"):
+        SpatialCurve.through_waypoints([a, b], duration=1.5, degree=5)
+
+
+def test_collinear_waypoints_give_the_straight_line():
+    """Equally spaced collinear waypoints: both splines reduce to the segment (= PointToPoint)."""
+    a, b = np.array([0.0, 0.05, 0.9]), np.array([0.1, -0.05, 1.0])
+    W = [a + f * (b - a) for f in np.linspace(0.0, 1.0, 5)]
+    ptp = PointToPoint(start=a, end=b, duration=2.0)
+    for degree in (3, 5):
+        spl = SpatialCurve.through_waypoints(W, duration=2.0, degree=degree)
+        t = spl.times(41)
+        for x, y in zip(spl.sample_many(t), ptp.sample_many(t), strict=True):
+            np.testing.assert_allclose(x, y, atol=1e-12)
 
 
 def test_gripper_reorientation_keeps_m_fixed():
@@ -643,9 +661,9 @@ BAD = [
                                 duration=1.0), ParameterError, "ddz_of"),
     (lambda: VerticalPlaneCurve(z_of=[0.9, 0.1], dz_of=lambda h: 0.1, h_start=0.0, h_end=0.1,
                                 duration=1.0), ParameterError, "dz_of"),
-    (lambda: VerticalPlaneCurve(z_of=lambda h: np.log(h - 0.05), dz_of=lambda h: 1 / (h - 0.05),
-                                ddz_of=lambda h: -1 / (h - 0.05) ** 2, h_start=0.0, h_end=0.1,
-                                duration=1.0), NonFiniteInputError, "z_of"),
+    (lambda: VerticalPlaneCurve(z_of=lambda h: np.where(h < 0.05, 0.9, np.inf),
+                                dz_of=lambda h: 0 * h, ddz_of=lambda h: 0 * h, h_start=0.0,
+                                h_end=0.1, duration=1.0), NonFiniteInputError, "z_of"),
     (lambda: VerticalPlaneCurve(z_of=[0.9], h_start=0.0, h_end=0.1, origin=(0.0,), duration=1.0),
      ParameterError, "origin"),
     (lambda: HorizontalPlaneCurve(y_of=[0.0, 1.0], x_start=0.2, x_end=0.2, z=1.0, duration=1.0),

@@ -11,12 +11,14 @@ Everything is SI: m, m/s, m/s^2, rad, rad/s, rad/s^2.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from .exceptions import (
     JointLimitError,
+    NearSingularWarning,
     NonFiniteInputError,
     SingularPoseError,
     StrokeError,
@@ -129,7 +131,8 @@ def check_point(params: Parameters, p, *, singular_threshold: float = SINGULARIT
 
     Raises:
         NonFiniteInputError, WorkspaceError (z_M <= 0), StrokeError, JointLimitError,
-        SingularPoseError.
+        SingularPoseError (measure below ``singular_threshold``). A measure below
+        :data:`NEAR_SINGULARITY_THRESHOLD` issues a :class:`~tripod.exceptions.NearSingularWarning`.
     """
     p = as_finite_vector(p, "p_M", 3)
     if p[2] <= 0.0:
@@ -155,6 +158,10 @@ def check_point(params: Parameters, p, *, singular_threshold: float = SINGULARIT
             f"point M = {p.tolist()} m is singular: inverse condition number of dl/dp "
             f"{measure:.3e} < {singular_threshold:.1e}", measure=measure,
             threshold=singular_threshold)
+    if measure < NEAR_SINGULARITY_THRESHOLD:
+        warnings.warn(f"point M = {p.tolist()} m is near a singularity: inverse condition number "
+                      f"of dl/dp {measure:.3e} < {NEAR_SINGULARITY_THRESHOLD:.0e}",
+                      NearSingularWarning, stacklevel=3)
     return p
 
 

@@ -452,9 +452,10 @@ class _Line(_PathTrajectory):
         return (self._b - self._a) / self.length
 
     def _geometry(self, sigma: np.ndarray) -> ArrayTriple:
-        sig = sigma[:, None]
-        P = (1.0 - sig) * self._a + sig * self._b  # exact at sigma = 0 and 1
-        P1 = np.tile(self._b - self._a, (sigma.size, 1))
+        d = self._b - self._a
+        P = self._a + sigma[:, None] * d  # a coordinate that does not change stays exact
+        P[sigma == 1.0] = self._b  # and the end point is exact
+        P1 = np.tile(d, (sigma.size, 1))
         return P, P1, np.zeros_like(P)
 
     def _repr_fields(self) -> list[tuple[str, Any]]:
@@ -591,7 +592,7 @@ class PackagingParabola(_PathTrajectory):
 
     def _geometry(self, sigma: np.ndarray) -> ArrayTriple:
         D = self.xk - self.x0
-        x = (1.0 - sigma) * self.x0 + sigma * self.xk
+        x = np.where(sigma == 1.0, self.xk, self.x0 + sigma * D)
         z = (self.a * x + self.c) * x + self.d
         # the end points exactly: z(x0) = z0, z(xk) = zk (the formula agrees to round-off)
         z = np.where(sigma == 0.0, self.z0, np.where(sigma == 1.0, self.zk, z))
@@ -1132,8 +1133,9 @@ class SpatialCurve(_PathTrajectory):
         """An interpolating spline through waypoints, run rest to rest.
 
         Args:
-            waypoints: (K, 3) points of M in m, K >= 2, consecutive points distinct. The curve
-                passes through all of them in order (chord-length parametrisation).
+            waypoints: (K, 3) points of M in m, K >= 2 (K >= 3 for degree 5), consecutive
+                points distinct. The curve passes through all of them in order (chord-length
+                parametrisation).
             duration: Duration, s (> 0).
             degree: 3 (natural cubic, C2: zero curvature at the ends) or 5 (natural quintic, C4:
                 third and fourth derivatives zero at the ends).
@@ -1159,6 +1161,11 @@ class SpatialCurve(_PathTrajectory):
             raise NonFiniteInputError("parameter 'waypoints' must be finite (m)")
         if degree not in (3, 5) or isinstance(degree, bool):
             raise ParameterError(f"parameter 'degree' must be 3 or 5, got {degree!r}")
+        if degree == 5 and W.shape[0] < 3:
+            raise ParameterError(
+                "parameter 'waypoints': a natural quintic spline needs at least 3 points "
+                "(through 2 it is not unique); use degree=3 or PointToPoint"
+            )
         seg = np.linalg.norm(np.diff(W, axis=0), axis=1)
         if not np.all(seg > _MIN_LENGTH):
             j = int(np.argmin(seg))

@@ -1,0 +1,24 @@
+# SAC hyperparameters, keyed by env id (RL Baselines3 Zoo layout).
+# Keys other than n_timesteps, policy, n_envs, normalize, env_kwargs go to the SB3 constructor.
+# policy_kwargs.activation_fn is a torch.nn class name.
+tripod/Packaging-v0:
+  n_timesteps: 30000
+  policy: MlpPolicy
+  n_envs: 1
+  normalize: false            # the observation is normalised by the env itself
+  env_kwargs:
+    action_mode: residual
+    randomize_payload: true
+    randomize_friction: true
+    sensor_noise_std: 0.0001
+  learning_rate: 0.0003
+  buffer_size: 100000
+  batch_size: 256
+  learning_starts: 1000
+  gamma: 0.98
+  tau: 0.02
+  train_freq: 1
+  gradient_steps: 1
+  ent_coef: auto
+  policy_kwargs:
+    net_arch: [64, 64]

@@ -1,0 +1,75 @@
+"""Tests of :mod:`tripod.parameters`: the v1 defaults, provenance and validated overrides."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from tripod.exceptions import ParameterError
+from tripod.parameters import PARAMETER_INFO, Parameters
+
+
+def test_v1_values_from_the_paper_and_spec():
+    """The defaults are SPEC section 2's numbers (SI)."""
+    p = Parameters()
+    assert (p.m_housing, p.m_rod, p.m4, p.I_k, p.I_r) == (2.7, 6.3, 0.5, 0.683, 1.027)
+    assert (p.OA, p.OB, p.l0, p.l_max) == (0.30, 0.30, 0.85, pytest.approx(1.20))
+    assert (p.x0, p.y0, p.z0, p.xk, p.zk) == (0.0347, 0.0696, 0.868, 0.250, 1.010)
+    assert (p.F_max, p.v_max, p.servo_torque, p.servo_speed) == (500.0, 0.16, 3.5, 2.8)
+    assert (p.xi, p.r, p.s, p.u_max, p.b1, p.b2, p.tau) == (100.0, 20.83, 3125.0, 24.0, 40.0,
+                                                           400.0, 3.2)
+    assert p.total_node_mass == pytest.approx(0.5 + 0.3 + 0.3 + 0.2 + 2.0)
+
+
+def test_actuator_constants_match_ratings():
+    """r and s give 500 N at stall and 0.16 m/s no-load at 24 V (SPEC section 2), within the
+    rounding of r = 20.83 N/V (0.01 %)."""
+    p = Parameters()
+    assert p.r * p.u_max == pytest.approx(p.F_max, rel=2e-4)
+    assert p.r * p.u_max / p.s == pytest.approx(p.v_max, rel=2e-4)
+
+
+def test_every_field_has_provenance():
+    """Each parameter says whether it is the paper's or an assumption, and has a unit."""
+    assert set(PARAMETER_INFO) == set(Parameters().as_dict())
+    for name, info in PARAMETER_INFO.items():
+        assert info.source in ("paper", "assumption"), name
+        assert info.unit, name
+    assert PARAMETER_INFO["m_rod"].source == "paper"
+    assert PARAMETER_INFO["OA"].source == "assumption"
+
+
+def test_override_by_name():
+    """replace() overrides by name and leaves the original untouched."""
+    p = Parameters()
+    q = p.replace(m_w=5.0, xi=50.0)
+    assert (q.m_w, q.xi, p.m_w) == (5.0, 50.0, 2.0)
+
+
+def test_unknown_name_lists_valid_names():
+    """An unknown parameter name is refused and the message lists the valid ones."""
+    with pytest.raises(ParameterError, match="unknown parameter.*'m_payload'.*valid names.*m_w"):
+        Parameters().replace(m_payload=1.0)
+
+
+@pytest.mark.parametrize("name,value", [("m_w", -1.0), ("l0", 0.0), ("xi", math.nan),
+                                        ("tau", math.inf), ("cardan_limit", 2.0)])
+def test_out_of_range_values_name_the_parameter_and_range(name, value):
+    """A value outside its range (or non-finite) is refused, naming the parameter."""
+    with pytest.raises(ParameterError, match=name):
+        Parameters().replace(**{name: value})
+
+
+def test_non_numeric_value_refused():
+    """A string or a bool is not a parameter value."""
+    with pytest.raises(ParameterError, match="real number"):
+        Parameters(m_w="2")
+    with pytest.raises(ParameterError, match="real number"):
+        Parameters(m_w=True)
+
+
+def test_negative_housing_central_inertia_refused():
+    """I_k below the housing's parallel-axis term m (l0/2)^2 is physically impossible."""
+    with pytest.raises(ParameterError, match="I_k"):
+        Parameters(I_k=0.1)
