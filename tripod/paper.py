@@ -852,7 +852,11 @@ def reduced_inertias(params: Parameters, q: Any, *, printed: bool = True,
         return {"I_gamma": Mq[_G, _G], "I_alpha": Mq[_AL, _AL], "I_psi": Mq[_PSI, _PSI],
                 "I_beta": Mq[_BE, _BE], "I_l": params.gripper_moment}
     ig = gripper_inertias(params) if inertias is None else inertias
-    psi, al, be = q[_PSI], q[_AL], q[_BE]
+    return _printed_reduced_inertias(ig, q[_PSI], q[_AL], q[_BE])
+
+
+def _printed_reduced_inertias(ig: dict[str, float], psi: float, al: float,
+                              be: float) -> dict[str, float]:
     cps, sps, cal, sal, cbe, sbe = (math.cos(psi), math.sin(psi), math.cos(al), math.sin(al),
                                     math.cos(be), math.sin(be))
     S2 = ig["S2"]
@@ -876,14 +880,66 @@ def _legs_kinetic(params: Parameters, q: np.ndarray, v: np.ndarray) -> float:
                               + Ipr * (v[_DEL] ** 2 + v[_PHI] ** 2 * np.cos(d) ** 2)))
 
 
+def _printed_gripper_kinetic(ig: dict[str, float], q: np.ndarray, v: np.ndarray, *,
+                             fix_beta_terms: bool) -> float:
+    """The node and gripper terms of (6) (after the legs and 0.5 M |v_M|^2), J.
+
+    ``fix_beta_terms`` replaces the three link-7/payload coefficients that are wrong for every
+    joint order (in I_gamma, at alpha' gamma' and at gamma' psi') by their correct forms for the
+    order gamma -> alpha -> psi -> beta; every other term is kept as printed.
+    """
+    g, psi, al, be = q[_G], q[_PSI], q[_AL], q[_BE]
+    dg, dps, dal, dbe = v[_G], v[_PSI], v[_AL], v[_BE]
+    dx, dy, dz = v[6:9]
+    cg, sg, cps, sps = math.cos(g), math.sin(g), math.cos(psi), math.sin(psi)
+    cal, sal, cbe, sbe = math.cos(al), math.sin(al), math.cos(be), math.sin(be)
+    Il, S2, Ibx, Iby, Ibz = ig["Il"], ig["S2"], ig["Ibx"], ig["Iby"], ig["Ibz"]
+    ri = _printed_reduced_inertias(ig, psi, al, be)
+    if fix_beta_terms:
+        x7 = sps * sal * cbe + cal * sbe        # the gamma axis on link 7's x, y axes
+        y7 = cal * cbe - sps * sal * sbe
+        I_gamma = ri["I_gamma"] - (Ibx * sal**2 * sps**2 + Iby * cal**2) * cbe**2 \
+            + Ibx * x7**2 + Iby * y7**2
+        c_ag = ((S2 + ig["I6y"] - ig["I6x"] + Ibx * cbe**2 + Iby * sbe**2 - Ibz) * sal * sps
+                + (Ibx - Iby) * cal * cbe * sbe) * cps
+        c_gp = ((S2 + ig["I6z"]) * cal + (Ibx - Iby) * sps * sal * sbe * cbe
+                + (Ibx * sbe**2 + Iby * cbe**2) * cal)
+    else:
+        I_gamma = ri["I_gamma"]
+        c_ag = ((S2 + ig["I6y"] - ig["I6x"] + Ibx * cbe**2 - Ibz) * sal * sps
+                - Iby * cal * cbe * sbe) * cps
+        c_gp = (S2 + ig["I6z"]) * cal + (Ibx * sps * sal * sbe + Iby * cal * cbe) * cbe
+    T = 0.5 * (I_gamma * dg**2 + ri["I_alpha"] * dal**2 + ri["I_psi"] * dps**2
+               + ri["I_beta"] * dbe**2)
+    T += ((dx * cg - dz * sg) * cps * cal - (dx * sg + dz * cg) * sps) * Il * dg
+    T -= ((dx * sg + dz * cg) * sal + cal * dy) * Il * cps * dal
+    T += ((dx * cg - dz * sg) * cps - (dx * sg + dz * cg) * sps * cal + sps * sal * dy) * Il * dps
+    T += c_ag * dal * dg
+    T += c_gp * dg * dps
+    T += (Ibx - Iby) * cps * cbe * sbe * dps * dal
+    T -= Ibz * cps * sal * dg * dbe
+    T += Ibz * sps * dal * dbe
+    return T
+
+
 def kinetic_energy(params: Parameters, q: Any, v: Any, *, printed: bool,
                    inertias: dict[str, float] | None = None) -> float:
     """The kinetic energy T of the full mechanism, J.
 
-    ``printed=True``: (6) term by term as printed, with :func:`reduced_inertias` and the
-    principal inertias ``inertias`` (default the SPEC's isotropic ones). ``printed=False``: the rigid-body kinetic energy under SPEC section 1 (legs as in
-    (6); node rotating with gamma about y; gripper links with orientation
-    Ry(gamma) Ry(psi) [Rx(alpha) [Rz(beta)]], centres of mass on the gripper axis).
+    ``printed=True``: (6) term by term as printed, with the reduced inertias below it and the
+    principal inertias ``inertias`` (default the SPEC's isotropic ones, :func:`gripper_inertias`).
+
+    ``printed=False``: T under SPEC section 1 (isotropic node and gripper inertias), in closed
+    form, with theta = gamma + psi::
+
+        T = legs of (6) + 0.5 M |v_M|^2
+            + I_l [theta' cos a (x' cos theta - z' sin theta)
+                   - alpha' (sin a (x' sin theta + z' cos theta) + cos a y')]
+            + 0.5 S2 (theta'^2 cos^2 a + alpha'^2) + 0.5 I_node gamma'^2 + 0.5 I_5 theta'^2
+            + 0.5 I_6 (theta'^2 + alpha'^2)
+            + 0.5 (I_7 + I_w) (theta'^2 + alpha'^2 + beta'^2 - 2 sin a theta' beta')
+
+    (a = alpha, S2 = m6 l_c6^2 + m7 l_c7^2 + m_w l_cw^2).
 
     Args:
         params: Parameter set.
@@ -895,92 +951,55 @@ def kinetic_energy(params: Parameters, q: Any, v: Any, *, printed: bool,
     q, v = _vec(q, "q", 16), _vec(v, "v", 16)
     if inertias is not None and not printed:
         raise ValueError("the corrected kinetic energy uses the SPEC's isotropic inertias")
-    T = _legs_kinetic(params, q, v)
-    M = params.total_node_mass
     pdot = v[6:9]
-    T += 0.5 * M * float(pdot @ pdot)
-    g, psi, al, be = q[_G], q[_PSI], q[_AL], q[_BE]
-    dg, dps, dal, dbe = v[_G], v[_PSI], v[_AL], v[_BE]
-    if not printed:
-        R5 = _ry(g + psi)
-        R6 = R5 @ _rx(al)
-        a_ax = R6[:, 2]
-        w5 = (dg + dps) * np.array([0.0, 1.0, 0.0])
-        w6 = w5 + dal * R5[:, 0]
-        w7 = w6 + dbe * a_ax
-        adot = np.cross(w6, a_ax)
-        ig = gripper_inertias(params)
-        T += ig["Il"] * float(pdot @ adot) + 0.5 * ig["S2"] * float(adot @ adot)
-        T += 0.5 * (params.I_node * dg**2 + params.I_5 * float(w5 @ w5)
-                    + params.I_6 * float(w6 @ w6) + (params.I_7 + params.I_w) * float(w7 @ w7))
-        return T
-    ig = gripper_inertias(params) if inertias is None else inertias
-    ri = reduced_inertias(params, q, printed=True, inertias=ig)
+    T = _legs_kinetic(params, q, v) + 0.5 * params.total_node_mass * float(pdot @ pdot)
+    if printed:
+        ig = gripper_inertias(params) if inertias is None else inertias
+        return T + _printed_gripper_kinetic(ig, q, v, fix_beta_terms=False)
+    ig = gripper_inertias(params)
+    th, al = q[_G] + q[_PSI], q[_AL]
+    dg, dth, dal, dbe = v[_G], v[_G] + v[_PSI], v[_AL], v[_BE]
     dx, dy, dz = pdot
-    cg, sg, cps, sps = math.cos(g), math.sin(g), math.cos(psi), math.sin(psi)
-    cal, sal, cbe, sbe = math.cos(al), math.sin(al), math.cos(be), math.sin(be)
-    Il, S2 = ig["Il"], ig["S2"]
-    T += 0.5 * (ri["I_gamma"] * dg**2 + ri["I_alpha"] * dal**2 + ri["I_psi"] * dps**2
-                + ri["I_beta"] * dbe**2)
-    T += ((dx * cg - dz * sg) * cps * cal - (dx * sg + dz * cg) * sps) * Il * dg
-    T -= ((dx * sg + dz * cg) * sal + cal * dy) * Il * cps * dal
-    T += ((dx * cg - dz * sg) * cps - (dx * sg + dz * cg) * sps * cal + sps * sal * dy) * Il * dps
-    T += ((S2 + ig["I6y"] - ig["I6x"] + ig["Ibx"] * cbe**2 - ig["Ibz"]) * sal * sps
-          - ig["Iby"] * cal * cbe * sbe) * cps * dal * dg
-    T += ((S2 + ig["I6z"]) * cal
-          + (ig["Ibx"] * sps * sal * sbe + ig["Iby"] * cal * cbe) * cbe) * dg * dps
-    T += (ig["Ibx"] - ig["Iby"]) * cps * cbe * sbe * dps * dal
-    T -= ig["Ibz"] * cps * sal * dg * dbe
-    T += ig["Ibz"] * sps * dal * dbe
+    ct, st, ca, sa = math.cos(th), math.sin(th), math.cos(al), math.sin(al)
+    T += ig["Il"] * (dth * ca * (dx * ct - dz * st) - dal * (sa * (dx * st + dz * ct) + ca * dy))
+    T += 0.5 * ig["S2"] * (dth**2 * ca**2 + dal**2)
+    T += 0.5 * (params.I_node * dg**2 + params.I_5 * dth**2 + params.I_6 * (dth**2 + dal**2)
+                + (params.I_7 + params.I_w) * (dth**2 + dal**2 + dbe**2 - 2 * sa * dth * dbe))
     return T
 
 
 def kinetic_energy_paper_order(params: Parameters, q: Any, v: Any,
                                inertias: dict[str, float] | None = None) -> float:
-    """Rigid-body kinetic energy under the joint order that the printed (6) fits, J.
+    """(6) corrected for the joint order it is written in, J.
 
-    The order gamma (about y) -> alpha (about the node's x) -> psi (about the moved y) -> beta
-    (about the gripper axis), i.e. gripper axis Ry(gamma) Rx(alpha) Ry(psi) e_z, with the paper's
-    principal-axis labels: link 5 (rotated by alpha) has I_5z along its alpha axis, I_5x along
-    the node's y, I_5y along the third axis; link 6 (rotated by psi) has I_6z along psi's axis,
-    I_6x along the gripper axis, I_6y along the third; link 7 with the payload has I_betaz along
-    the gripper axis, I_betax, I_betay along the link-6 axes rotated by beta. The legs as in (6).
+    The printed (6) and potential energy fit the joint order gamma (about y) -> alpha (about the
+    node's x) -> psi (about the moved y) -> beta (about the gripper axis), gripper axis
+    Ry(gamma) Rx(alpha) Ry(psi) e_z, with the paper's principal-axis labels (link 5: I_5z on the
+    alpha axis; link 6: I_6z on the psi axis, I_6x on the gripper axis; link 7 + payload: I_betaz on
+    the gripper axis) -- except for three link-7/payload coefficients, which are wrong under any
+    order. This is (6) with those three replaced (``tests/test_paper.py`` checks it against a
+    rigid-body computation with anisotropic inertias)::
+
+        I_gamma:  [I_bx s^2a s^2p + I_by c^2a] c^2b
+                  -> I_bx (sp sa cb + ca sb)^2 + I_by (ca cb - sp sa sb)^2
+        a'g':     [(S2 + I_6y - I_6x + I_bx c^2b - I_bz) sa sp - I_by ca cb sb] cp
+                  -> [(S2 + I_6y - I_6x + I_bx c^2b + I_by s^2b - I_bz) sa sp
+                      + (I_bx - I_by) ca cb sb] cp
+        g'p':     (S2 + I_6z) ca + (I_bx sp sa sb + I_by ca cb) cb
+                  -> (S2 + I_6z) ca + (I_bx - I_by) sp sa sb cb + (I_bx s^2b + I_by c^2b) ca
+
+    (a = alpha, b = beta, p = psi; s, c = sin, cos).
 
     Args:
-        params: Parameter set (masses, lengths, legs).
+        params: Parameter set.
         q, v: Paper coordinates and rates (16,).
-        inertias: Principal inertias by the keys of :func:`gripper_inertias` (anisotropic
-            allowed); default the SPEC's isotropic ones.
+        inertias: Principal inertias by the keys of :func:`gripper_inertias` (default the SPEC's).
     """
     q, v = _vec(q, "q", 16), _vec(v, "v", 16)
-    ig = dict(gripper_inertias(params)) if inertias is None else dict(inertias)
-    T = _legs_kinetic(params, q, v)
+    ig = gripper_inertias(params) if inertias is None else inertias
     pdot = v[6:9]
-    T += 0.5 * params.total_node_mass * float(pdot @ pdot)
-    g, psi, al, be = q[_G], q[_PSI], q[_AL], q[_BE]
-    dg, dps, dal, dbe = v[_G], v[_PSI], v[_AL], v[_BE]
-    R4 = _ry(g)
-    R5 = R4 @ _rx(al)
-    R6 = R5 @ _ry(psi)
-    R7 = R6 @ _rz(be)
-    ey = np.array([0.0, 1.0, 0.0])
-    w4 = dg * ey
-    w5 = w4 + dal * R4[:, 0]
-    w6 = w5 + dps * R5[:, 1]
-    a_ax = R6[:, 2]
-    w7 = w6 + dbe * a_ax
-    adot = np.cross(w6, a_ax)
-    T += ig["Il"] * float(pdot @ adot) + 0.5 * ig["S2"] * float(adot @ adot)
-
-    def rot(R, w, diag):
-        wb = R.T @ w
-        return 0.5 * float(wb @ (np.asarray(diag) * wb))
-
-    T += 0.5 * ig["I4z"] * dg**2
-    T += rot(R5, w5, (ig["I5z"], ig["I5x"], ig["I5y"]))
-    T += rot(R6, w6, (ig["I6y"], ig["I6z"], ig["I6x"]))
-    T += rot(R7, w7, (ig["Ibx"], ig["Iby"], ig["Ibz"]))
-    return T
+    T = _legs_kinetic(params, q, v) + 0.5 * params.total_node_mass * float(pdot @ pdot)
+    return T + _printed_gripper_kinetic(ig, q, v, fix_beta_terms=True)
 
 
 def potential_energy(params: Parameters, q: Any, *, printed: bool) -> float:
