@@ -43,7 +43,9 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import NonFiniteInputError, SingularPoseError
+from .coordinates import PAPER_COORDINATES
+from .exceptions import SingularPoseError
+from .kinematics import as_finite_vector, base_points
 from .parameters import Parameters
 
 __all__ = [
@@ -77,15 +79,16 @@ __all__ = [
     "kinetic_energy_paper_order",
     "potential_energy",
     "mass_matrix",
+    "exact_solve",
+    "cramer_study",
+    "random_points",
+    "evidence",
     "report",
     "main",
 ]
 
-#: The paper's 16 coordinates in its order (q_1..q_16).
-COORDINATES: tuple[str, ...] = (
-    "delta1", "delta2", "delta3", "phi1", "phi2", "phi3", "x_M", "y_M", "z_M",
-    "gamma", "psi", "alpha", "beta", "l1", "l2", "l3",
-)
+#: The paper's 16 coordinates in its order (q_1..q_16): :data:`tripod.PAPER_COORDINATES`.
+COORDINATES: tuple[str, ...] = PAPER_COORDINATES
 #: Indices of the coordinates whose equations (8)-(13) determine lambda (the paper's first ten).
 DEPENDENT = np.arange(10)
 
@@ -93,37 +96,6 @@ _DEL = slice(0, 3)
 _PHI = slice(3, 6)
 _X, _Y, _Z, _G, _PSI, _AL, _BE = 6, 7, 8, 9, 10, 11, 12
 _L = slice(13, 16)
-
-
-# ----------------------------------------------------------------------------------------------
-# small helpers
-# ----------------------------------------------------------------------------------------------
-def _vec(x: Any, name: str, size: int) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if a.shape != (size,):
-        raise ValueError(f"{name} must have shape ({size},), got {a.shape}")
-    if not np.all(np.isfinite(a)):
-        raise NonFiniteInputError(f"{name} contains NaN or infinity: {a.tolist()}")
-    return a
-
-
-def _rx(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _ry(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def _rz(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _bases(params: Parameters) -> np.ndarray:
-    return np.array(params.base_points, dtype=float)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -159,7 +131,7 @@ def leg_lengths(params: Parameters, p: Any) -> np.ndarray:
     Returns:
         (3,) lengths, m.
     """
-    x, y, z = _vec(p, "p", 3)
+    x, y, z = as_finite_vector(p, "p", 3)
     OA, OB = params.OA, params.OB
     return np.array([
         math.sqrt(x**2 + (y - OA) ** 2 + z**2),
@@ -170,7 +142,7 @@ def leg_lengths(params: Parameters, p: Any) -> np.ndarray:
 
 def constructive_angle(p: Any) -> float:
     """The constructive angle (3): gamma = arctg(x_M / z_M), rad (z_M > 0 below the base)."""
-    x, _, z = _vec(p, "p", 3)
+    x, _, z = as_finite_vector(p, "p", 3)
     return math.atan(x / z)
 
 
@@ -184,7 +156,7 @@ def constraints(params: Parameters, q: Any) -> np.ndarray:
     Returns:
         (10,) residuals: f_1, f_10 in rad, f_2..f_9 in m; all zero on the mechanism.
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     d, ph, (x, y, z), g, ll = q[_DEL], q[_PHI], q[6:9], q[_G], q[_L]
     cd, sd, cp, sp = np.cos(d), np.sin(d), np.cos(ph), np.sin(ph)
     OA, OB = params.OA, params.OB
@@ -215,7 +187,7 @@ def constraint_jacobian(params: Parameters, q: Any) -> np.ndarray:
     Returns:
         (10, 16) array (units: row unit / column unit).
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     d, ph, (x, y, z), ll = q[_DEL], q[_PHI], q[6:9], q[_L]
     cd, sd, cp, sp = np.cos(d), np.sin(d), np.cos(ph), np.sin(ph)
     OA, OB = params.OA, params.OB
@@ -260,7 +232,7 @@ def constraint_drift(params: Parameters, q: Any, v: Any) -> np.ndarray:
     Returns:
         (10,) drift, units of f per s^2.
     """
-    q, v = _vec(q, "q", 16), _vec(v, "v", 16)
+    q, v = as_finite_vector(q, "q", 16), as_finite_vector(v, "v", 16)
     d, ph, (x, y, z), ll = q[_DEL], q[_PHI], q[6:9], q[_L]
     dd, dph, (dx, dy, dz), dl = v[_DEL], v[_PHI], v[6:9], v[_L]
     cd, sd, cp, sp = np.cos(d), np.sin(d), np.cos(ph), np.sin(ph)
@@ -332,21 +304,27 @@ def programmed_angles(params: Parameters, lengths: Any, *, printed: bool) -> np.
         (6,) array (delta_1..3, phi_1..3), rad. An arcsin argument outside [-1, 1] gives NaN
         (the printed phi formulas do so everywhere in the workspace).
     """
-    l1, l2, l3 = _vec(lengths, "lengths", 3)
+    l1, l2, l3 = as_finite_vector(lengths, "lengths", 3)
     OA, OB = params.OA, params.OB
     sign = 1.0 if printed else -1.0
-    with np.errstate(invalid="ignore"):
-        d1 = np.arcsin(sign * (l2**2 - l3**2) / (4 * OB * l1))
-        d2 = np.arcsin(sign * (l2**2 - l3**2 + 4 * OB**2) / (4 * OB * l2))
-        d3 = np.arcsin(sign * (l2**2 - l3**2 - 4 * OB**2) / (4 * OB * l3))
-        if printed:
-            n1 = OA**2 + OB**2 - (l2**2 + l3**2)
-            n2 = -(OA**2) + OB**2 - (l2**2 + l3**2)
-        else:
-            n1 = OA**2 + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
-            n2 = -(OA**2) + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
-        p1 = np.arcsin(n1 / (2 * OA * l1 * np.cos(d1)))
-        p2 = np.arcsin(n2 / (2 * OA * l2 * np.cos(d2)))
+
+    def asin(x):
+        # corrected: an argument beyond +-1 by round-off only (1e-12) is clipped
+        if not printed and 1.0 < abs(x) <= 1.0 + 1e-12:
+            x = math.copysign(1.0, x)
+        return math.asin(x) if abs(x) <= 1.0 else math.nan
+
+    d1 = asin(sign * (l2**2 - l3**2) / (4 * OB * l1))
+    d2 = asin(sign * (l2**2 - l3**2 + 4 * OB**2) / (4 * OB * l2))
+    d3 = asin(sign * (l2**2 - l3**2 - 4 * OB**2) / (4 * OB * l3))
+    if printed:
+        n1 = OA**2 + OB**2 - (l2**2 + l3**2)
+        n2 = -(OA**2) + OB**2 - (l2**2 + l3**2)
+    else:
+        n1 = OA**2 + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
+        n2 = -(OA**2) + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
+    p1 = asin(n1 / (2 * OA * l1 * math.cos(d1)))
+    p2 = asin(n2 / (2 * OA * l2 * math.cos(d2)))
     return np.array([d1, d2, d3, p1, p2, p2])
 
 
@@ -373,9 +351,9 @@ def kinematic_state(params: Parameters, p: Any, dp: Any, ddp: Any,
     phi_i from the *corrected* programmed-angle formulas (the printed phi formulas are undefined,
     NaN, in the whole workspace, so a printed kinematic state does not exist; this is the
     documented exception to "never mixed" and is used by both routes of :func:`route`); the angle
-    rates and accelerations from the constraints: J_U v_U = -J_K v_K and
-    J_U a_U = -J_K a_K - (dJ/dt) v, with U = (delta, phi, gamma, l) and K = (x, y, z, psi,
-    alpha, beta).
+    rates and accelerations from f_1..f_6 and f_10 of (4): J_U v_U = -J_K v_K and
+    J_U a_U = -J_K a_K - ((dJ/dt) v)_U, with the unknowns U = (delta, phi, gamma) and the known
+    K = (x, y, z, psi, alpha, beta, l) (f_7..f_9 hold by (2)).
 
     Args:
         params: Parameter set.
@@ -389,11 +367,11 @@ def kinematic_state(params: Parameters, p: Any, dp: Any, ddp: Any,
     Raises:
         SingularPoseError: The angle block of the constraint Jacobian is singular.
     """
-    p, dp, ddp = _vec(p, "p", 3), _vec(dp, "dp", 3), _vec(ddp, "ddp", 3)
+    p, dp, ddp = (as_finite_vector(x, n, 3) for x, n in ((p, "p"), (dp, "dp"), (ddp, "ddp")))
     q = np.zeros(16)
     v = np.zeros(16)
     a = np.zeros(16)
-    rel = p[None, :] - _bases(params)
+    rel = p[None, :] - base_points(params)
     ll = leg_lengths(params, p)
     u = rel / ll[:, None]
     dl = u @ dp
@@ -401,10 +379,14 @@ def kinematic_state(params: Parameters, p: Any, dp: Any, ddp: Any,
     q[6:9], v[6:9], a[6:9] = p, dp, ddp
     q[_L], v[_L], a[_L] = ll, dl, ddl
     q[0:6] = programmed_angles(params, ll, printed=False)
+    if not np.all(np.isfinite(q[0:6])):
+        raise SingularPoseError(f"the programmed angles are undefined at p = {p.tolist()} "
+                                "(a leg lies in a coordinate plane of its Cardan joint)",
+                                measure=0.0, threshold=0.0)
     q[_G] = constructive_angle(p)
     fixed = gripper is None
     if not fixed:
-        q[10:13] = _vec(gripper, "gripper", 3)
+        q[10:13] = as_finite_vector(gripper, "gripper", 3)
     unknown = np.array([0, 1, 2, 3, 4, 5, 9])  # delta, phi, gamma (l are known from (2))
     known = np.setdiff1d(np.arange(16), unknown)
     rows = np.array([0, 1, 2, 3, 4, 5, 9])     # f1..f6, f10 (f7..f9 hold by (2))
@@ -442,7 +424,7 @@ def multiplier_matrix(params: Parameters, q: Any) -> np.ndarray:
     Returns:
         (16, 10) array.
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     d, ph, (x, y, z), ll = q[_DEL], q[_PHI], q[6:9], q[_L]
     cd, sd, cp, sp = np.cos(d), np.sin(d), np.cos(ph), np.sin(ph)
     OA, OB = params.OA, params.OB
@@ -488,7 +470,7 @@ def generalized_constraint_forces(params: Parameters, q: Any, lam: Any) -> np.nd
     Returns:
         (16,) generalized constraint forces, N m on angles, N on lengths and x, y, z.
     """
-    return multiplier_matrix(params, q) @ _vec(lam, "lambda", 10)
+    return multiplier_matrix(params, q) @ as_finite_vector(lam, "lambda", 10)
 
 
 def gripper_inertias(params: Parameters) -> dict[str, float]:
@@ -507,7 +489,8 @@ def gripper_inertias(params: Parameters) -> dict[str, float]:
         out[f"Iw{ax}"] = Iw
         out[f"Ib{ax}"] = I7 + Iw
     out["Il"] = params.gripper_moment
-    out["S2"] = params.m6 * params.l_c6**2 + params.m7 * params.l_c7**2 + params.m_w * params.l_cw**2
+    out["S2"] = (params.m6 * params.l_c6**2 + params.m7 * params.l_c7**2
+                 + params.m_w * params.l_cw**2)
     return out
 
 
@@ -546,7 +529,7 @@ def equation_lhs(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
     Returns:
         (16,) array, N m on angle rows, N on length and x, y, z rows.
     """
-    q, v, a = _vec(q, "q", 16), _vec(v, "v", 16), _vec(a, "a", 16)
+    q, v, a = (as_finite_vector(x, n, 16) for x, n in ((q, "q"), (v, "v"), (a, "a")))
     if variant not in ("reduced", "full"):
         raise ValueError(f"variant must be 'reduced' or 'full', got {variant!r}")
     d, ph, ll, m2, l0, g, Ipr, grav, w2 = _leg_terms(params, q, v)
@@ -597,7 +580,7 @@ def servo_torques(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
         ValueError: Corrected ``full`` torques requested for a state whose gripper is not held
             at its world orientation.
     """
-    q, v, a = _vec(q, "q", 16), _vec(v, "v", 16), _vec(a, "a", 16)
+    q, v, a = (as_finite_vector(x, n, 16) for x, n in ((q, "q"), (v, "v"), (a, "a")))
     ig = gripper_inertias(params)
     if printed:
         return np.array([(ig["I4z"] + ig["I5x"] + ig["I6z"]) * a[_PSI], 0.0, 0.0])
@@ -679,18 +662,18 @@ def actuator_forces(params: Parameters, q: Any, v: Any, a: Any, lam: Any, *,
         lam: lambda_1..10 (10,).
         printed: Printed or corrected.
     """
-    q, v, a = _vec(q, "q", 16), _vec(v, "v", 16), _vec(a, "a", 16)
-    lam = _vec(lam, "lambda", 10)
+    q, v, a = (as_finite_vector(x, n, 16) for x, n in ((q, "q"), (v, "v"), (a, "a")))
+    lam = as_finite_vector(lam, "lambda", 10)
     d, ph, ll, m2, l0, g, _, _, w2 = _leg_terms(params, q, v)
     cd, sd, cp, sp = np.cos(d), np.sin(d), np.cos(ph), np.sin(ph)
-    l1, l2, l3, l4, l5, l6, l7, l8, l9 = lam[:9]
+    _, k2, k3, k4, k5, k6, k7, k8, k9 = lam[:9]     # k_j = lambda_j
     base = m2 * a[_L] + 0.5 * m2 * w2 * (l0 - 2 * ll) - m2 * g * cd * cp
     fr = params.xi * v[_L]
     friction = np.array([-fr[0], fr[1], 0.0]) if printed else fr
-    F1 = base[0] + friction[0] - l3 * cp[0] * cd[0] - l5 * sd[0] - l6 * cd[0] * sp[0] + l7
-    F2 = (base[1] + friction[1] + l2 * cd[1] + l3 * cp[1] * cd[1] + l4 * sd[1] + l5 * sd[1]
-          + l6 * cd[1] * sp[1] + l8)
-    F3 = base[2] + friction[2] - l2 * cd[2] - l4 * sd[2] + l9
+    F1 = base[0] + friction[0] - k3 * cp[0] * cd[0] - k5 * sd[0] - k6 * cd[0] * sp[0] + k7
+    F2 = (base[1] + friction[1] + k2 * cd[1] + k3 * cp[1] * cd[1] + k4 * sd[1] + k5 * sd[1]
+          + k6 * cd[1] * sp[1] + k8)
+    F3 = base[2] + friction[2] - k2 * cd[2] - k4 * sd[2] + k9
     return np.array([F1, F2, F3])
 
 
@@ -739,8 +722,6 @@ def route(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
     lam = solve_multipliers(A, lhs[DEPENDENT], method=method)
     F = actuator_forces(params, q, v, a, lam, printed=printed)
     T = servo_torques(params, q, v, a, printed=printed, variant=variant)
-    if variant == "reduced" and not printed:
-        T = None
     return RouteResult(F, T, lam, B @ lam, lhs, float(np.linalg.det(A)), float(np.linalg.cond(A)))
 
 
@@ -835,7 +816,7 @@ def along_move(params: Parameters, t: Any, *, printed: bool, variant: str = "red
 # ----------------------------------------------------------------------------------------------
 # (6) and the potential energy
 # ----------------------------------------------------------------------------------------------
-def reduced_inertias(params: Parameters, q: Any, *, printed: bool = True,
+def reduced_inertias(params: Parameters, q: Any, *, printed: bool,
                      inertias: dict[str, float] | None = None) -> dict[str, float]:
     """The reduced inertias below (6): I_gamma, I_alpha, I_psi, I_beta (kg m^2), I_l (kg m).
 
@@ -844,7 +825,7 @@ def reduced_inertias(params: Parameters, q: Any, *, printed: bool = True,
     taken as I_betaz. ``printed=False``: the diagonal entries of the mass matrix under SPEC
     section 1 (what the printed ones must equal; SPEC inertias, ``inertias`` must be ``None``).
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     if not printed:
         if inertias is not None:
             raise ValueError("the corrected reduced inertias use the SPEC's isotropic inertias")
@@ -948,7 +929,7 @@ def kinetic_energy(params: Parameters, q: Any, v: Any, *, printed: bool,
         inertias: For ``printed=True`` only: principal inertias by the keys of
             :func:`gripper_inertias`.
     """
-    q, v = _vec(q, "q", 16), _vec(v, "v", 16)
+    q, v = as_finite_vector(q, "q", 16), as_finite_vector(v, "v", 16)
     if inertias is not None and not printed:
         raise ValueError("the corrected kinetic energy uses the SPEC's isotropic inertias")
     pdot = v[6:9]
@@ -995,7 +976,7 @@ def kinetic_energy_paper_order(params: Parameters, q: Any, v: Any,
         q, v: Paper coordinates and rates (16,).
         inertias: Principal inertias by the keys of :func:`gripper_inertias` (default the SPEC's).
     """
-    q, v = _vec(q, "q", 16), _vec(v, "v", 16)
+    q, v = as_finite_vector(q, "q", 16), as_finite_vector(v, "v", 16)
     ig = gripper_inertias(params) if inertias is None else inertias
     pdot = v[6:9]
     T = _legs_kinetic(params, q, v) + 0.5 * params.total_node_mass * float(pdot @ pdot)
@@ -1010,7 +991,7 @@ def potential_energy(params: Parameters, q: Any, *, printed: bool) -> float:
     (gripper axis Ry(gamma) Ry(psi) Rx(alpha) e_z): the gripper term is
     -I_l g cos(alpha) cos(gamma + psi), i.e. sin psi sin gamma takes the factor cos alpha.
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     d, ph, ll = q[_DEL], q[_PHI], q[_L]
     g_, psi, al, z = q[_G], q[_PSI], q[_AL], q[_Z]
     g = params.g
@@ -1040,7 +1021,7 @@ def mass_matrix(params: Parameters, q: Any, *, printed: bool, convention: str = 
     Returns:
         (16, 16) symmetric array (kg, kg m, kg m^2 by entry).
     """
-    q = _vec(q, "q", 16)
+    q = as_finite_vector(q, "q", 16)
     if printed:
         def T(w):
             return kinetic_energy(params, q, w, printed=True, inertias=inertias)
@@ -1062,62 +1043,479 @@ def mass_matrix(params: Parameters, q: Any, *, printed: bool, convention: str = 
 
 
 # ----------------------------------------------------------------------------------------------
-# the report
+# (15) numerics: exact reference and the Cramer study
 # ----------------------------------------------------------------------------------------------
-def report(params: Parameters | None = None, samples: int = 161) -> dict[str, Any]:
-    """Every number quoted in ``docs/errata.md`` that the paper module alone can produce.
+def exact_solve(A: Any, c: Any) -> np.ndarray:
+    """The exact solution of A x = c for the float64 data, rounded once to float64.
 
-    The comparisons against Pinocchio live in ``tests/test_paper.py`` (they print their numbers
-    with ``pytest -s -k report``); this function covers what needs no Pinocchio model.
+    Gaussian elimination in rational arithmetic (:class:`fractions.Fraction`), so that the only
+    error is the final rounding: the reference against which Cramer's rule and LU are measured.
+    """
+    from fractions import Fraction
 
-    Args:
-        params: Parameter set (v1 when ``None``).
-        samples: Number of times along the move.
+    A = np.asarray(A, dtype=float)
+    c = np.asarray(c, dtype=float)
+    n = A.shape[0]
+    M = [[Fraction(float(A[i, j])) for j in range(n)] + [Fraction(float(c[i]))] for i in range(n)]
+    for k in range(n):
+        piv = next((i for i in range(k, n) if M[i][k] != 0), None)
+        if piv is None:
+            raise SingularPoseError("the matrix is exactly singular", measure=0.0, threshold=0.0)
+        M[k], M[piv] = M[piv], M[k]
+        for i in range(k + 1, n):
+            if M[i][k] != 0:
+                f = M[i][k] / M[k][k]
+                M[i] = [a - f * b for a, b in zip(M[i], M[k], strict=True)]
+    x = [Fraction(0)] * n
+    for i in range(n - 1, -1, -1):
+        acc = M[i][n] - sum(M[i][j] * x[j] for j in range(i + 1, n))
+        x[i] = acc / M[i][i]
+    return np.array([float(xi) for xi in x])
+
+
+def cramer_study(params: Parameters, heights: Any = (0.9, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6,
+                                                     1e-7, 1e-8),
+                 n_rhs: int = 4, seed: int = 0) -> dict[str, np.ndarray]:
+    """Where Cramer's rule (15) loses digits: towards the singularity z_M -> 0 (M in the base
+    plane).
+
+    At M = (0.05, 0.0696, z) for each height z (outside the stroke for small z, but the algebra
+    is defined), the lambda-system of a motion with random velocity (0.1 m/s) and acceleration
+    (1 m/s^2), and ``n_rhs`` random free-term vectors, are solved by Cramer and by LU, and
+    compared with :func:`exact_solve`.
 
     Returns:
-        dict of named numbers (SI units, see the keys).
+        dict of (K,) arrays: ``z`` (m), ``cond``, ``det``, ``lu``, ``cramer`` (largest normwise
+        relative error over the right-hand sides, max|x - x_exact| / max|x_exact|).
     """
-    params = params or Parameters()
-    t = np.linspace(0.0, params.tau, samples)
-    cor = along_move(params, t, printed=False)
-    prt = along_move(params, t, printed=True)
-    cra = along_move(params, t, printed=False, method="cramer")
-    ang_printed = np.array([programmed_angles(params, lq, printed=True) for lq in cor["l"]])
-    ang_true = cor["q"][:, 0:6]
-    out: dict[str, Any] = {
-        "max |f| along the move": float(np.max([np.abs(constraints(params, q)).max()
-                                                for q in cor["q"]])),
-        "max |F printed - F corrected| (N)": np.abs(prt["F"] - cor["F"]).max(axis=0),
-        "max |F corrected| (N)": np.abs(cor["F"]).max(axis=0),
-        "max |delta printed + delta true| (rad)": float(np.abs(ang_printed[:, :3]
-                                                               + ang_true[:, :3]).max()),
-        "max |delta printed - delta true| (rad)": float(np.abs(ang_printed[:, :3]
-                                                               - ang_true[:, :3]).max()),
-        "printed phi finite samples": int(np.isfinite(ang_printed[:, 3:]).sum()),
-        "det D range": (float(cor["det"].min()), float(cor["det"].max())),
-        "cond range": (float(cor["cond"].min()), float(cor["cond"].max())),
-        "max |lambda Cramer - lambda LU| / |lambda|": float(
-            np.max(np.abs(cra["lambda_"] - cor["lambda_"]).max(axis=1)
-                   / np.abs(cor["lambda_"]).max(axis=1))),
-        "max |u| corrected (V)": float(np.abs(cor["u"]).max()),
-        "max |ldot| (m/s)": float(np.abs(cor["ldot"]).max()),
-    }
+    rng = np.random.default_rng(seed)
+    rows: dict[str, list[float]] = {k: [] for k in ("z", "cond", "det", "lu", "cramer")}
+    for z in heights:
+        p = np.array([0.05, params.y0, float(z)])
+        s = kinematic_state(params, p, 0.1 * rng.standard_normal(3), rng.standard_normal(3))
+        A = system_matrix(params, s.q)
+        rhs = [equation_lhs(params, s.q, s.v, s.a, printed=False)[DEPENDENT]]
+        rhs += [rng.standard_normal(10) for _ in range(n_rhs)]
+        err = {"lu": 0.0, "cramer": 0.0}
+        for c in rhs:
+            x = exact_solve(A, c)
+            for m in err:
+                e = np.abs(solve_multipliers(A, c, method=m) - x).max() / np.abs(x).max()
+                err[m] = max(err[m], float(e))
+        rows["z"].append(float(z))
+        rows["cond"].append(float(np.linalg.cond(A)))
+        rows["det"].append(float(np.linalg.det(A)))
+        rows["lu"].append(err["lu"])
+        rows["cramer"].append(err["cramer"])
+    return {k: np.array(v) for k, v in rows.items()}
+
+
+# ----------------------------------------------------------------------------------------------
+# evidence against Pinocchio, and the report
+# ----------------------------------------------------------------------------------------------
+def random_points(params: Parameters, n: int, seed: int = 0) -> np.ndarray:
+    """``n`` random points M (n, 3), m, inside the workspace with a 10 mm stroke margin.
+
+    Drawn uniformly in x in [-0.2, 0.35], y in [-0.15, 0.25], z in [0.8, 1.15] m and kept when
+    every leg length lies within [l_min + 0.01, l_max - 0.01] and the pose passes
+    :func:`tripod.kinematics.check_point`.
+    """
+    from .exceptions import TripodError
+    from .kinematics import check_point
+
+    rng = np.random.default_rng(seed)
+    out: list[np.ndarray] = []
+    while len(out) < n:
+        p = rng.uniform([-0.2, -0.15, 0.8], [0.35, 0.25, 1.15])
+        ll = leg_lengths(params, p)
+        if np.any(ll < params.l_min + 0.01) or np.any(ll > params.l_max - 0.01):
+            continue
+        try:
+            check_point(params, p)
+        except TripodError:
+            continue
+        out.append(p)
+    return np.array(out)
+
+
+def _pin_mass_matrix(robot: Any, q: np.ndarray) -> np.ndarray:
+    """Pinocchio's mass matrix in paper order, by polarization of ``robot.energy``."""
+    nv = robot.model.nv
+    E = np.eye(nv)
+    diag = np.array([2.0 * robot.energy(q, E[i])[0] for i in range(nv)])
+    M = np.diag(diag)
+    for i in range(nv):
+        for j in range(i + 1, nv):
+            M[i, j] = M[j, i] = robot.energy(q, E[i] + E[j])[0] - 0.5 * (diag[i] + diag[j])
+    out = np.zeros((16, 16))
+    idx = robot.coords.index
+    present = np.flatnonzero(idx >= 0)
+    out[np.ix_(present, present)] = M[np.ix_(idx[present], idx[present])]
     return out
 
 
+def evidence(params: Parameters | None = None, *, samples: int = 161, n_random: int = 24,
+             seed: int = 0) -> dict[str, Any]:
+    """Every number of ``docs/errata.md``: the paper's formulas against the Pinocchio model.
+
+    Along the packaging move (``samples`` times of the project's
+    :class:`tripod.trajectories.PackagingParabola`) and at ``n_random`` random consistent motions
+    (:func:`random_points`, velocities within +-0.3 m/s, accelerations within +-3 m/s^2 per axis;
+    for the energies random gripper angles within +-1 rad and rates within +-2 rad/s), each
+    quantity is the largest absolute error (SI units) of the printed and of the corrected formula.
+
+    Returns:
+        dict: ``"rows"``: list of dicts (``eq``, ``quantity``, ``printed_move``,
+        ``printed_random``, ``corrected`` (largest over both sets), ``unit``, ``test``; a
+        value is ``None`` where not evaluated); ``"errors"``: the raw dict behind them;
+        ``"move"``: arrays along the move (``t``, ``cond``, ``det``, and the ``lu`` and
+        ``cramer`` errors against :func:`exact_solve`); ``"cramer"``: :func:`cramer_study`;
+        ``"peaks"``: peak values along the move (Pinocchio).
+    """
+    import pinocchio as pin
+
+    from .robot import Tripod
+    from .trajectories import PackagingParabola
+
+    params = params or Parameters()
+    rng = np.random.default_rng(seed)
+    red, full = Tripod("reduced", params=params), Tripod("full", params=params)
+    t = np.linspace(0.0, params.tau, samples)
+    Pm, dPm, ddPm = PackagingParabola.from_params(params).sample_many(t)
+    P7, dP7, ddP7 = packaging_path(params, t)
+    pts = random_points(params, n_random, seed)
+    motions = [("move", (Pm[k], dPm[k], ddPm[k])) for k in range(samples)]
+    motions += [("rand", (p, rng.uniform(-0.3, 0.3, 3), rng.uniform(-3.0, 3.0, 3))) for p in pts]
+    err: dict[str, float] = {}
+
+    def upd(key, where, value):
+        k = f"{key}|{where}"
+        err[k] = max(err.get(k, 0.0), float(np.max(np.abs(value))))
+
+    move_lu, move_cr = [], []
+    finite = {"printed": 0, "corrected": 0}
+    h = 1e-6
+    for where, (p, dp, ddp) in motions:
+        s = kinematic_state(params, p, dp, ddp)
+        qr, vr, ar = red.state_from_point(p, dp, ddp)
+        x, w, acc = red.paper_state(qr, vr, ar)
+        upd("kinematic state", where, np.concatenate([s.q - x, s.v - w, s.a - acc]))
+        upd("(2)", where, leg_lengths(params, p) - red.lengths(qr))
+        qf, vf, af = full.state_from_point(p, dp, ddp)
+        upd("(3)", where, constructive_angle(p) - full.to_paper(qf)[_G])
+        upd("(4) f", where, constraints(params, full.to_paper(qf)))
+        pin.forwardKinematics(full.model, full.data, qf)
+        for i in range(3):
+            R = full.data.oMi[full.model.getJointId(f"leg{i + 1}_delta")].rotation
+            upd("(1)", where, direction_cosines(x[i], x[3 + i]) - R.T)
+        J = constraint_jacobian(params, x)
+        upd("(5)", where, multiplier_matrix(params, x) - J.T)
+        fd = np.column_stack([(constraints(params, x + h * e) - constraints(params, x - h * e))
+                              / (2 * h) for e in np.eye(16)])
+        upd("(4) J", where, J - fd)
+        for pr in (True, False):
+            tag = "printed" if pr else "corrected"
+            ang = programmed_angles(params, x[_L], printed=pr)
+            finite[tag] += int(np.isfinite(ang[3:5]).sum())
+            upd(f"delta {tag}", where, ang[:3] - x[:3])
+            if not pr:
+                upd("phi corrected", where, ang[3:] - x[3:6])
+        upd("delta sign", where, programmed_angles(params, x[_L], printed=True)[:3] + x[:3])
+        xd = x.copy()
+        xd[:3] = programmed_angles(params, x[_L], printed=True)[:3]
+        upd("delta in (4)", where, constraints(params, xd))
+        # left-hand sides against Pinocchio's rnea, plus the rod friction on l_i
+        tau = red.to_paper(pin.rnea(red.model, red.data, qr, vr, ar))
+        tau[_L] += params.xi * w[_L]
+        idr = red.inverse_dynamics(qr, vr, ar)
+        gcf = red.to_paper(idr.generalized_constraint_force)
+        idf = full.inverse_dynamics(qf, vf, af)
+        gcf_f = full.to_paper(idf.generalized_constraint_force)
+        present = red.coords.present
+        for pr in (True, False):
+            tag = "printed" if pr else "corrected"
+            lhs = equation_lhs(params, x, w, acc, printed=pr)
+            for eq, sl in (("(8)", _DEL), ("(9)", _PHI), ("(10)", _X), ("(11)", _Y),
+                           ("(12)", _Z), ("(14)", _L)):
+                upd(f"{eq} {tag}", where, lhs[sl] - tau[sl])
+            r = route(params, x, w, acc, printed=pr)
+            for i in range(3):
+                upd(f"F{i + 1} {tag}", where, r.F[i] - idr.F[i])
+            if pr:
+                # the part of the printed error that is not the friction terms of (16)-(18):
+                # the missing l_i' of (8), (9) (and (11)) acting through lambda
+                fric = params.xi * w[_L] * np.array([-2.0, 0.0, -1.0])
+                upd("F printed non-friction", where, r.F - idr.F - fric)
+            upd(f"gcf reduced {tag}", where, (r.generalized_constraint_force - gcf)[present])
+            rf = route(params, x, w, acc, printed=pr, variant="full")
+            upd(f"F full {tag}", where, rf.F - idf.F)
+            upd(f"gcf full {tag}", where, rf.generalized_constraint_force - gcf_f)
+            for j, name in enumerate(("T_psi", "T_alpha", "T_beta")):
+                upd(f"{name} {tag}", where, rf.servo_torques[j] - idf.servo_torques[j])
+            if not pr:
+                upd("simplification", where, r.F - idf.F)
+                upd("peak F", where, idr.F)
+                upd("peak T_psi", where, idf.servo_torques[0])
+        if where == "move":
+            A = system_matrix(params, x)
+            c = equation_lhs(params, x, w, acc, printed=False)[DEPENDENT]
+            xe = exact_solve(A, c)
+            n = np.abs(xe).max()
+            move_lu.append(np.abs(solve_multipliers(A, c, method="lu") - xe).max() / n)
+            move_cr.append(np.abs(solve_multipliers(A, c, method="cramer") - xe).max() / n)
+            k = len(move_lu) - 1
+            upd("(7)", where, np.concatenate([P7[k] - p, dP7[k] - dp, ddP7[k] - ddp]))
+    # --- energies on random full-model states -----------------------------------------------
+    for p in pts:
+        grip = rng.uniform(-1.0, 1.0, 3)
+        q, v, _ = full.state_from_point(p, rng.uniform(-0.3, 0.3, 3), np.zeros(3), gripper=grip,
+                                        dgripper=rng.uniform(-2.0, 2.0, 3))
+        x, w = full.to_paper(q), full.to_paper(v)
+        T, V = full.energy(q, v)
+        for pr in (True, False):
+            tag = "printed" if pr else "corrected"
+            Tp = kinetic_energy(params, x, w, printed=pr)
+            upd(f"(6) {tag}", "rand", Tp - T)
+            upd(f"(6) rel {tag}", "rand", (Tp - T) / T)
+            upd(f"P {tag}", "rand", potential_energy(params, x, printed=pr) - V)
+        Mpin = _pin_mass_matrix(full, q)
+        for pr in (True, False):
+            tag = "printed" if pr else "corrected"
+            upd(f"M {tag}", "rand", mass_matrix(params, x, printed=pr) - Mpin)
+            ri = reduced_inertias(params, x, printed=pr)
+            for name, i in (("I_gamma", _G), ("I_alpha", _AL), ("I_psi", _PSI), ("I_beta", _BE)):
+                upd(f"{name} {tag}", "rand", ri[name] - Mpin[i, i])
+    # --- (6) and P in the paper's joint order (anisotropic inertias) --------------------------
+    iso = gripper_inertias(params)
+    hb = 1e-6
+    for p in pts[:8]:
+        ig = dict(iso)
+        for body in "4567w":
+            for ax in "xyz":
+                ig[f"I{body}{ax}"] = float(rng.uniform(0.0005, 0.01))
+        for ax in "xyz":
+            ig[f"Ib{ax}"] = ig[f"I7{ax}"] + ig[f"Iw{ax}"]
+        x = kinematic_state(params, p, np.zeros(3), np.zeros(3)).q
+        x[10:13] = rng.uniform(-1.0, 1.0, 3)
+        Mp = mass_matrix(params, x, printed=True, inertias=ig)
+        Mo = mass_matrix(params, x, printed=False, convention="paper-order", inertias=ig)
+        beta_terms = np.zeros((16, 16), dtype=bool)
+        beta_terms[_G, [_G, _PSI, _AL]] = beta_terms[[_G, _PSI, _AL], _G] = True
+        upd("(6) order other", "rand", (Mp - Mo)[~beta_terms])
+        upd("(6) order beta", "rand", (Mp - Mo)[beta_terms])
+        x0 = x.copy()
+        x0[_BE] = 0.0
+        upd("(6) order beta=0", "rand", mass_matrix(params, x0, printed=True, inertias=ig)
+            - mass_matrix(params, x0, printed=False, convention="paper-order", inertias=ig))
+        v = np.zeros(16)
+        v[6:13] = rng.uniform(-1.0, 1.0, 7)
+        e = np.zeros(16)
+        e[_BE] = hb
+        upd("(6) dT/dbeta printed", "rand", (kinetic_energy(params, x + e, v, printed=True)
+                                            - kinetic_energy(params, x - e, v, printed=True))
+            / (2 * hb))
+        upd("(6) dT/dbeta corrected", "rand", (kinetic_energy(params, x + e, v, printed=False)
+                                              - kinetic_energy(params, x - e, v, printed=False))
+            / (2 * hb))
+        a_ax = np.array([math.cos(x[_G]) * math.sin(x[_PSI])
+                         + math.sin(x[_G]) * math.cos(x[_AL]) * math.cos(x[_PSI]),
+                         -math.sin(x[_AL]) * math.cos(x[_PSI]),
+                         -math.sin(x[_G]) * math.sin(x[_PSI])
+                         + math.cos(x[_G]) * math.cos(x[_AL]) * math.cos(x[_PSI])])
+        P_order = (potential_energy(params, x, printed=False)
+                   - params.gripper_moment * params.g * (a_ax[2] - math.cos(x[_AL])
+                                                         * math.cos(x[_G] + x[_PSI])))
+        upd("P order", "rand", potential_energy(params, x, printed=True) - P_order)
+    # --- (19)-(21) -------------------------------------------------------------------------------
+    dt = 1e-4
+    tt = np.arange(0.0, 0.5 + dt / 2, dt)
+
+    def rhs(yy):  # perfect plant l'' = (20) with l_pr = 0, deviation = -l
+        return np.array([yy[1], commanded_accelerations(params, 0.0, 0.0, 0.0, yy[0], yy[1])])
+
+    y = np.array([-1e-3, 0.0])
+    dev = []
+    for _ in tt:
+        dev.append(-y[0])
+        k1 = rhs(y)
+        k2 = rhs(y + dt / 2 * k1)
+        k3 = rhs(y + dt / 2 * k2)
+        k4 = rhs(y + dt * k3)
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    w0 = math.sqrt(params.b2)
+    upd("(19)-(20)", "move", np.array(dev) - 1e-3 * (1 + w0 * tt) * np.exp(-w0 * tt))
+    cor = along_move(params, t, printed=False)
+    prt = along_move(params, t, printed=True)
+    u_pin = np.empty((samples, 3))
+    for k in range(samples):
+        qr, vr, ar = red.state_from_point(*motions[k][1])
+        u_pin[k] = voltages(params, red.inverse_dynamics(qr, vr, ar).F, red.length_rates(qr, vr))
+    upd("(21) printed", "move", prt["u"] - u_pin)
+    upd("(21) corrected", "move", cor["u"] - u_pin)
+
+    rows: list[dict[str, Any]] = []
+    T_ = "tests/test_paper.py::"
+
+    def get(key, where):
+        return err.get(f"{key}|{where}")
+
+    def row(eq, quantity, kp, kc, unit, test, move_only=False, rand_only=False):
+        pm = None if rand_only else get(kp, "move")
+        prr = None if move_only else get(kp, "rand")
+        vals = [v for v in (get(kc, "move"), get(kc, "rand")) if v is not None]
+        rows.append({"eq": eq, "quantity": quantity, "printed_move": pm, "printed_random": prr,
+                     "corrected": max(vals) if vals else None, "unit": unit, "test": T_ + test})
+
+    row("(1)", "direction cosines vs Pinocchio's R_i^T", "(1)", "(1)", "-",
+        "test_eq1_direction_cosines")
+    row("(2)", "leg lengths vs Pinocchio", "(2)", "(2)", "m", "test_eq2_eq3_lengths_and_gamma")
+    row("(3)", "gamma vs Pinocchio", "(3)", "(3)", "rad", "test_eq2_eq3_lengths_and_gamma")
+    row("(4)", "max |f_k| at Pinocchio's IK poses", "(4) f", "(4) f", "m, rad",
+        "test_eq4_constraints_vanish_at_pinocchio_poses")
+    row("(4)", "analytic Jacobian vs central differences, h = 1e-6", "(4) J", "(4) J", "-",
+        "test_eq4_jacobian_and_drift_vs_finite_differences")
+    row("(5)", "b_1..b_16 coefficients vs (df/dq)^T", "(5)", "(5)", "-",
+        "test_eq5_b_coefficients_are_jacobian_transpose")
+    row("(6)", "kinetic energy vs Pinocchio (full)", "(6) printed", "(6) corrected", "J",
+        "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True)
+    row("(6)", "kinetic energy vs Pinocchio, relative", "(6) rel printed", "(6) rel corrected",
+        "-", "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True)
+    row("(6)", "mass-matrix entries vs Pinocchio", "M printed", "M corrected", "kg m^2 etc.",
+        "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True)
+    for name in ("I_gamma", "I_alpha", "I_psi", "I_beta"):
+        row("below (6)", f"{name} vs Pinocchio's mass matrix", f"{name} printed",
+            f"{name} corrected", "kg m^2", "test_reduced_inertias_vs_pinocchio", rand_only=True)
+    row("P", "potential energy vs Pinocchio (full)", "P printed", "P corrected", "J",
+        "test_potential_energy_vs_pinocchio", rand_only=True)
+    row("(6)", "printed vs (6) in the order gamma-alpha-psi-beta, anisotropic, beta = 0",
+        "(6) order beta=0", "(6) order beta=0", "kg m^2 etc.",
+        "test_printed_6_fits_joint_order_gamma_alpha_psi_beta", rand_only=True)
+    row("(6)", "same, beta != 0, all entries but I_gamma, (a'g'), (g'p')", "(6) order other",
+        "(6) order other", "kg m^2 etc.", "test_printed_6_fits_joint_order_gamma_alpha_psi_beta",
+        rand_only=True)
+    row("(6)", "same, beta != 0, the entries I_gamma, (a'g'), (g'p')", "(6) order beta",
+        "(6) order beta", "kg m^2", "test_printed_6_fits_joint_order_gamma_alpha_psi_beta",
+        rand_only=True)
+    row("(6)", "dT/dbeta, isotropic link 7 and payload (must be 0 in any joint order)",
+        "(6) dT/dbeta printed", "(6) dT/dbeta corrected", "J/rad",
+        "test_printed_6_and_13_cannot_be_reconciled", rand_only=True)
+    row("P", "printed vs P in the order gamma-alpha-psi-beta", "P order", "P order", "J",
+        "test_potential_energy_vs_pinocchio", rand_only=True)
+    row("(7)", "(p, p', p'') vs trajectories.PackagingParabola", "(7)", "(7)", "m, m/s, m/s^2",
+        "test_eq7_packaging_path", move_only=True)
+    for eq, what, unit in (("(8)", "delta_i", "N m"), ("(9)", "phi_i", "N m"),
+                           ("(10)", "x_M", "N"), ("(11)", "y_M", "N"), ("(12)", "z_M", "N"),
+                           ("(14)", "l_i", "N")):
+        row(eq, f"left-hand side, {what} rows, vs Pinocchio's rnea", f"{eq} printed",
+            f"{eq} corrected", unit, "test_eq8_14_left_hand_sides_vs_pinocchio")
+    for name in ("T_psi", "T_alpha", "T_beta"):
+        row("(13)", f"{name} vs Pinocchio full (gripper held)", f"{name} printed",
+            f"{name} corrected", "N m", "test_eq13_servo_torques_vs_pinocchio")
+    row("(13)", "lambda_10 = 0 (corrected reduced route) vs Pinocchio full; corrected: with the "
+        "gamma equation", "simplification",
+        "F full corrected", "N", "test_full_model_simplification")
+    for i in range(3):
+        row(f"({16 + i})", f"F_{i + 1} vs Pinocchio reduced", f"F{i + 1} printed",
+            f"F{i + 1} corrected", "N", "test_eq16_18_forces_vs_pinocchio_reduced")
+    row("(16)-(18)", "F printed minus its friction-term error (-2 xi l_1', 0, -xi l_3'): the "
+        "effect of (8), (9), (11)", "F printed non-friction", "F1 corrected", "N",
+        "test_eq16_18_forces_vs_pinocchio_reduced")
+    row("(16)-(18)", "F vs Pinocchio full (corrected: + the gamma equation)", "F full printed",
+        "F full corrected", "N", "test_full_model_simplification")
+    row("(5), (15)", "J_f^T lambda vs Pinocchio reduced (12 coordinates)", "gcf reduced printed",
+        "gcf reduced corrected", "N, N m", "test_generalized_constraint_forces_vs_pinocchio")
+    row("(5), (15)", "J_f^T lambda vs Pinocchio full (16 coordinates)", "gcf full printed",
+        "gcf full corrected", "N, N m", "test_generalized_constraint_forces_vs_pinocchio")
+    row("angles", "delta_i vs Pinocchio's IK", "delta printed", "delta corrected", "rad",
+        "test_programmed_angles_vs_pinocchio")
+    row("angles", "delta_i printed + delta_i of Pinocchio (sign error only)", "delta sign",
+        "delta corrected", "rad", "test_programmed_angles_vs_pinocchio")
+    row("angles", "max |f_k| of (4) with the printed delta_i (the paper contradicts its (4))",
+        "delta in (4)", "(4) f", "m", "test_programmed_angles_vs_pinocchio")
+    row("angles", "phi_i (corrected) vs Pinocchio's IK", "phi corrected", "phi corrected", "rad",
+        "test_programmed_angles_vs_pinocchio")
+    row("(19)-(20)", "deviation under (20) vs the solution (1 + w t) e^(-w t) of (19)",
+        "(19)-(20)", "(19)-(20)", "m", "test_eq19_20_compensating_law", move_only=True)
+    row("(21)", "u_i along the move vs (21) with Pinocchio's F", "(21) printed",
+        "(21) corrected", "V", "test_eq21_voltages", move_only=True)
+    n_phi = 2 * len(motions)
+    return {
+        "rows": rows,
+        "errors": err,
+        "phi_finite": {"printed": finite["printed"], "corrected": finite["corrected"],
+                       "total": n_phi},
+        "voltage_checks": {"stall (V)": float(voltages(params, params.F_max, 0.0)),
+                           "no-load (V)": float(voltages(params, 0.0, params.v_max))},
+        "move": {"t": t, "cond": cor["cond"], "det": cor["det"], "lu": np.array(move_lu),
+                 "cramer": np.array(move_cr)},
+        "cramer": cramer_study(params),
+        "peaks": {"|F| (N)": get("peak F", "move"), "|T_psi| (N m)": get("peak T_psi", "move"),
+                  "|u| (V)": float(np.abs(u_pin).max()),
+                  "|l'| (m/s)": float(np.abs(cor["ldot"]).max())},
+    }
+
+
+def report(params: Parameters | None = None, *, ev: dict[str, Any] | None = None,
+           **kwargs: Any) -> str:
+    """The errata evidence as Markdown tables (the numbers of ``docs/errata.md``).
+
+    Args:
+        params: Parameter set (v1 when ``None``).
+        ev: A result of :func:`evidence` to format instead of computing one.
+        **kwargs: Passed to :func:`evidence`.
+    """
+    if ev is None:
+        ev = evidence(params, **kwargs)
+
+    def f(x):
+        return "–" if x is None else f"{x:.3g}"
+
+    lines = ["| eq. | quantity | printed, move | printed, random | corrected | unit | test |",
+             "|---|---|---|---|---|---|---|"]
+    for r in ev["rows"]:
+        quantity = r["quantity"].replace("|", "\\|")
+        lines.append(f"| {r['eq']} | {quantity} | {f(r['printed_move'])} | "
+                     f"{f(r['printed_random'])} | {f(r['corrected'])} | {r['unit']} | "
+                     f"`{r['test'].split('::')[1]}` |")
+    pf = ev["phi_finite"]
+    vc = ev["voltage_checks"]
+    mv = ev["move"]
+    cs = ev["cramer"]
+    lines += [
+        "",
+        f"Programmed phi_1, phi_2: finite values printed {pf['printed']} / {pf['total']}, "
+        f"corrected {pf['corrected']} / {pf['total']}.",
+        f"(21) with r, s of the SPEC: stall (F_max, l' = 0) {vc['stall (V)']:.4g} V, no load "
+        f"(F = 0, l' = v_max) {vc['no-load (V)']:.4g} V.",
+        f"(15) along the move: cond(A) in [{mv['cond'].min():.4g}, {mv['cond'].max():.4g}], "
+        f"D in [{mv['det'].min():.4g}, {mv['det'].max():.4g}]; largest normwise relative error "
+        f"against the exact solution: Cramer {mv['cramer'].max():.2g}, LU {mv['lu'].max():.2g}.",
+        "",
+        "(15) towards the singularity z_M -> 0 at x = 0.05 m, y = y0:",
+        "",
+        "| z_M (m) | cond(A) | D | LU error | Cramer error |",
+        "|---|---|---|---|---|",
+    ]
+    for k in range(cs["z"].size):
+        lines.append(f"| {cs['z'][k]:.0e} | {cs['cond'][k]:.3g} | {cs['det'][k]:.3g} | "
+                     f"{cs['lu'][k]:.2g} | {cs['cramer'][k]:.2g} |")
+    lines += ["", "Peaks along the move (Pinocchio, reduced; T_psi full): " + ", ".join(
+        f"{k} {v:.4g}" for k, v in ev["peaks"].items()) + "."]
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
-    """``python -m tripod.paper --report``: print :func:`report`."""
-    parser = argparse.ArgumentParser(prog="python -m tripod.paper", description=__doc__.split(
-        "\n")[0])
+    """``python -m tripod.paper --report``: print :func:`report` (Markdown)."""
+    parser = argparse.ArgumentParser(prog="python -m tripod.paper",
+                                     description="The paper's route: print the errata evidence.")
     parser.add_argument("--report", action="store_true", help="print the errata numbers")
     parser.add_argument("--samples", type=int, default=161, help="samples along the move")
+    parser.add_argument("--random", type=int, default=24, help="random states")
     args = parser.parse_args(argv)
     if not args.report:
         parser.print_help()
         return 0
-    np.set_printoptions(precision=4, suppress=False)
-    for key, value in report(samples=args.samples).items():
-        print(f"{key}: {value}")
+    print(report(samples=args.samples, n_random=args.random))
     return 0
 
 

@@ -1,0 +1,228 @@
+"""The paper's figures, reproduced: Fig. 4 (F_i), Fig. 5 (T_psi), voltages and lengths.
+
+Each figure draws, on the same axes, the paper's route with the formulas as printed, the same
+route corrected (:mod:`tripod.paper`) and the Pinocchio model (:class:`tripod.Tripod`), along
+the packaging move (7) of the parameter set, so that any disagreement is visible. Two more
+figures show the programmed Cardan angles and the numerics of Cramer's rule (15).
+
+Example:
+    >>> from pathlib import Path
+    >>> from tripod.figures import make_figures
+    >>> paths = make_figures(Path("docs/figures"))      # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import paper
+from .parameters import Parameters
+
+__all__ = ["ROUTES", "FIGURES", "forces_along_move", "make_figures"]
+
+#: The routes of :func:`forces_along_move` (and of ``tripod forces --route``).
+ROUTES = ("pinocchio", "paper", "paper-printed")
+#: File names written by :func:`make_figures`, in order.
+FIGURES = ("fig4_forces.png", "fig5_T_psi.png", "voltages.png", "lengths.png",
+           "programmed_angles.png", "cramer.png")
+
+_SAMPLES = 161
+_STYLE = {
+    "paper-printed": {"ls": "--", "lw": 1.4, "label": "paper, as printed"},
+    "paper": {"ls": "-", "lw": 2.0, "label": "paper, corrected"},
+    "pinocchio": {"ls": "none", "marker": "o", "ms": 4, "mfc": "none", "markevery": 8,
+                  "label": "Pinocchio"},
+}
+_LEG_COLORS = ("C0", "C1", "C2")
+
+
+def forces_along_move(params: Parameters | None, t: Any, route: str = "pinocchio",
+                      variant: str = "reduced") -> dict[str, Any]:
+    """Leg lengths, rod speeds, actuator forces and servo torques along the packaging move.
+
+    Args:
+        params: Parameter set (v1 when ``None``); its ``tau`` and end points define the move.
+        t: Times (N,), s, within [0, tau].
+        route: ``"pinocchio"`` (:class:`tripod.Tripod` inverse dynamics on
+            :class:`tripod.trajectories.PackagingParabola`), ``"paper"`` (the corrected paper
+            route, :func:`tripod.paper.along_move`) or ``"paper-printed"`` (the printed one).
+        variant: ``"reduced"`` or ``"full"`` (SPEC section 3).
+
+    Returns:
+        dict with ``t`` (N,) s, ``l`` (N, 3) m, ``ldot`` (N, 3) m/s, ``F`` (N, 3) N,
+        ``servo_torques`` (N, 3) N m (psi, alpha, beta) for ``full``, ``None`` for ``reduced``.
+
+    Raises:
+        ValueError: Unknown route or variant.
+        tripod.exceptions.TripodError: The move leaves the workspace.
+    """
+    if route not in ROUTES:
+        raise ValueError(f"route must be one of {ROUTES}, got {route!r}")
+    if variant not in ("reduced", "full"):
+        raise ValueError(f"variant must be 'reduced' or 'full', got {variant!r}")
+    params = params if params is not None else Parameters()
+    t = np.atleast_1d(np.asarray(t, dtype=float))
+    if route != "pinocchio":
+        out = paper.along_move(params, t, printed=(route == "paper-printed"), variant=variant)
+        torques = out["servo_torques"] if variant == "full" else None
+        return {"t": t, "l": out["l"], "ldot": out["ldot"], "F": out["F"],
+                "servo_torques": torques}
+    from .robot import Tripod
+    from .trajectories import PackagingParabola
+
+    robot = Tripod(variant, params=params)
+    P, dP, ddP = PackagingParabola.from_params(params).sample_many(t)
+    n = t.size
+    res: dict[str, Any] = {"t": t, "l": np.empty((n, 3)), "ldot": np.empty((n, 3)),
+                           "F": np.empty((n, 3)),
+                           "servo_torques": np.empty((n, 3)) if variant == "full" else None}
+    for k in range(n):
+        q, v, a = robot.state_from_point(P[k], dP[k], ddP[k])
+        r = robot.inverse_dynamics(q, v, a)
+        res["l"][k], res["ldot"][k], res["F"][k] = robot.lengths(q), robot.length_rates(q, v), r.F
+        if variant == "full":
+            res["servo_torques"][k] = r.servo_torques
+    return res
+
+
+def _plot_legs(ax, data: dict[str, dict[str, Any]], key: str, symbol: str) -> None:
+    for route, d in data.items():
+        style = dict(_STYLE[route])
+        label = style.pop("label")
+        for i in range(3):
+            y = d[key][:, i]
+            ax.plot(d["t"], y, color=_LEG_COLORS[i], label=f"{symbol}_{i + 1}, {label}", **style)
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel("t, s")
+    ax.legend(fontsize=7, ncol=3)
+
+
+def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[Path]:
+    """Write the figures as PNG into ``out_dir`` (created if missing).
+
+    Files (:data:`FIGURES`): ``fig4_forces.png`` (F_1..3 against t, the reduced model as in the
+    paper, plus Pinocchio's full model), ``fig5_T_psi.png`` (T_psi: (13) as printed, corrected,
+    Pinocchio's full model), ``voltages.png`` (u_i of (21)), ``lengths.png`` (l_i of (2) and
+    Pinocchio's), ``programmed_angles.png`` (delta_i, phi_i: printed, corrected, Pinocchio) and
+    ``cramer.png`` (cond(A) and D along the move; Cramer vs LU errors towards a singularity).
+
+    Args:
+        out_dir: Output directory.
+        params: Parameter set (v1 when ``None``).
+
+    Returns:
+        The written paths, in the order of :data:`FIGURES`.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    params = params if params is not None else Parameters()
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = np.linspace(0.0, params.tau, _SAMPLES)
+    red = {"paper-printed": paper.along_move(params, t, printed=True),
+           "paper": paper.along_move(params, t, printed=False),
+           "pinocchio": forces_along_move(params, t, "pinocchio", "reduced")}
+    full = {"paper-printed": paper.along_move(params, t, printed=True, variant="full"),
+            "paper": paper.along_move(params, t, printed=False, variant="full"),
+            "pinocchio": forces_along_move(params, t, "pinocchio", "full")}
+    for d in list(red.values()) + list(full.values()):
+        d["u"] = paper.voltages(params, d["F"], d["ldot"])
+    paths: list[Path] = []
+
+    def save(fig, name):
+        path = out_dir / name
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+
+    # Fig. 4: forces
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "F", "F")
+    for i in range(3):
+        ax.plot(t, full["pinocchio"]["F"][:, i], color=_LEG_COLORS[i], ls=":", lw=1.0,
+                label=f"F_{i + 1}, Pinocchio full" if i == 0 else None)
+    ax.set_ylabel("F_i, N (> 0 lengthens)")
+    ax.set_title("Fig. 4: actuator forces along the packaging move (reduced model)")
+    ax.legend(fontsize=7, ncol=3)
+    save(fig, FIGURES[0])
+    # Fig. 5: T_psi
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for route, d in full.items():
+        style = dict(_STYLE[route])
+        label = style.pop("label")
+        ax.plot(t, d["servo_torques"][:, 0], color="C3", label=f"T_psi, {label}", **style)
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("T_psi, N m")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 5: servo torque T_psi (full model, gripper held)")
+    save(fig, FIGURES[1])
+    # voltages
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "u", "u")
+    ax.axhline(params.u_max, color="k", lw=0.8)
+    ax.axhline(-params.u_max, color="k", lw=0.8)
+    ax.set_ylabel("u_i, V")
+    ax.set_title(f"Voltages (21), r = {params.r} N/V, s = {params.s} N s/m (limit +-"
+                 f"{params.u_max:g} V)")
+    save(fig, FIGURES[2])
+    # lengths
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "l", "l")
+    ax.set_ylabel("l_i, m")
+    ax.set_title("Leg lengths: (2) (printed = corrected) and Pinocchio")
+    save(fig, FIGURES[3])
+    # programmed angles
+    ang = {"paper-printed": np.array([paper.programmed_angles(params, li, printed=True)
+                                      for li in red["paper"]["l"]]),
+           "paper": np.array([paper.programmed_angles(params, li, printed=False)
+                              for li in red["paper"]["l"]]),
+           "pinocchio": red["paper"]["q"][:, 0:6]}
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for j, (ax, name) in enumerate(zip(axes, ("delta", "phi"), strict=True)):
+        for route, a in ang.items():
+            style = dict(_STYLE[route])
+            label = style.pop("label")
+            for i in range(3):
+                ax.plot(t, np.degrees(a[:, 3 * j + i]), color=_LEG_COLORS[i],
+                        label=f"{name}_{i + 1}, {label}", **style)
+        ax.set_xlabel("t, s")
+        ax.set_ylabel(f"{name}_i, deg")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=6, ncol=3)
+    axes[0].set_title("delta_i: the printed formulas have the opposite sign")
+    axes[1].set_title("phi_i: the printed formulas are undefined (|arg| > 1)")
+    save(fig, FIGURES[4])
+    # Cramer's rule
+    study = paper.cramer_study(params, heights=np.logspace(np.log10(0.9), -8, 25))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax = axes[0]
+    ax.plot(t, red["paper"]["cond"], color="C0", label="cond(A)")
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("cond(A)")
+    ax2 = ax.twinx()
+    ax2.plot(t, red["paper"]["det"], color="C1", ls="--", label="D = det A")
+    ax2.set_ylabel("D")
+    ax.set_title("(15) along the move")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    ax2.legend(loc="upper right", fontsize=8)
+    ax = axes[1]
+    eps = np.finfo(float).eps
+    ax.loglog(study["cond"], np.maximum(study["cramer"], eps / 10), "o-", label="Cramer (15)")
+    ax.loglog(study["cond"], np.maximum(study["lu"], eps / 10), "s-", label="LU")
+    ax.loglog(study["cond"], study["cond"] * eps, "k:", lw=1.0, label="cond(A) * eps")
+    ax.set_xlabel("cond(A) (M towards the base plane, z_M from 0.9 m to 1e-8 m)")
+    ax.set_ylabel("relative error vs exact")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Cramer's rule loses digits near a singularity")
+    save(fig, FIGURES[5])
+    return paths
