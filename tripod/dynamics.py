@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from .exceptions import SingularPoseError, TripodError
+from .loader import azimuth_derivatives
 
 __all__ = [
     "ConstraintRowSpec",
@@ -158,7 +159,7 @@ class ConstrainedDynamics:
 
         self._loop_slots = [(slot(fp), slot(fs)) for fp, fs in self.rows.loops]
         self._coupling_slots = [
-            (jq, slot(fid), np.asarray(axis, float), np.asarray(ref, float),
+            (jq, slot(fid), np.asarray(ref, float),
              np.cross(np.asarray(axis, float), np.asarray(ref, float)))
             for jq, fid, axis, ref in self.rows.couplings]
         self._frames = frames
@@ -173,8 +174,9 @@ class ConstrainedDynamics:
             out[k:k + 3] = data.oMf[fp].translation - data.oMf[fs].translation
             k += 3
         for jq, fid, axis, ref in self.rows.couplings:
-            p = data.oMf[fid].translation
-            out[k] = q[jq] - np.arctan2(p @ np.cross(axis, ref), p @ ref)
+            theta, _, _ = azimuth_derivatives(data.oMf[fid].translation, None, None,
+                                              np.cross(axis, ref), ref)
+            out[k] = q[jq] - theta
             k += 1
         return out
 
@@ -203,22 +205,16 @@ class ConstrainedDynamics:
             for sp, ss in self._loop_slots:
                 gamma[k:k + 3] = af[sp] - af[ss]
                 k += 3
-        for jq, sl, _axis, ref, b in self._coupling_slots:
+        for jq, sl, ref, b in self._coupling_slots:
             Jp = Jf[sl]
-            p = data.oMi[model.frames[self._frames[sl]].parentJoint].act(
-                model.frames[self._frames[sl]].placement).translation
-            s, c = p @ b, p @ ref
-            r2 = s * s + c * c
-            J[k] = -(c * (b @ Jp) - s * (ref @ Jp)) / r2
+            f = model.frames[self._frames[sl]]
+            p = data.oMi[f.parentJoint].act(f.placement).translation
+            _, dtheta_dp, ddtheta0 = azimuth_derivatives(
+                p, Jp @ v if drift else None, af[sl] if drift else None, b, ref)
+            J[k] = -(dtheta_dp @ Jp)
             J[k, jq] += 1.0
             if drift:
-                # theta = atan2(s, c); dtheta = (c ds - s dc)/r2; ddtheta at a = 0:
-                dp = Jp @ v
-                a0 = af[sl]
-                ds, dc = dp @ b, dp @ ref
-                num = c * ds - s * dc
-                gamma[k] = -((c * (a0 @ b) - s * (a0 @ ref)) / r2
-                             - 2.0 * num * (s * ds + c * dc) / r2**2)
+                gamma[k] = -ddtheta0
             k += 1
         return J, (gamma if drift else None)
 

@@ -82,6 +82,7 @@ from .exceptions import (
 )
 
 __all__ = [
+    "azimuth_derivatives",
     "Loop",
     "AzimuthCoupling",
     "ClosedChainModel",
@@ -105,6 +106,43 @@ _REVOLUTE_1DOF = ("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRev
 _AZIMUTH_MIN_RADIUS = 1e-9
 # Coupling: |a . r| of the unit axis and reference must not exceed this.
 _PERPENDICULAR_TOL = 1e-6
+
+
+def azimuth_derivatives(p: np.ndarray, dp: np.ndarray | None, ddp0: np.ndarray | None,
+                        binormal: np.ndarray, reference: np.ndarray, name: str = "coupling"):
+    """The azimuth theta = atan2(p . b, p . r) of a point and its derivatives (one coupling row).
+
+    Args:
+        p: World position of the point (3,), m.
+        dp: Its velocity (3,), m/s, or ``None``.
+        ddp0: Its classical acceleration at zero joint acceleration (3,), m/s^2, or ``None``.
+        binormal: b = a x r (3,), unit.
+        reference: r (3,), unit.
+        name: Coupling name for the error message.
+
+    Returns:
+        ``(theta, dtheta_dp, ddtheta0)``: the angle (rad), its gradient with respect to p (3,),
+        rad/m, and, when ``dp`` and ``ddp0`` are given, the second time derivative of theta at
+        zero joint acceleration (rad/s^2; else ``nan``).
+
+    Raises:
+        SingularPoseError: the point lies on the axis line through the origin.
+    """
+    s, c = float(p @ binormal), float(p @ reference)
+    rho2 = s * s + c * c
+    if rho2 < _AZIMUTH_MIN_RADIUS**2:
+        raise SingularPoseError(
+            f"coupling {name!r}: the point is on the axis line through the world origin "
+            f"(distance {math.sqrt(rho2):.3g} m); its azimuth is undefined",
+            measure=math.sqrt(rho2), threshold=_AZIMUTH_MIN_RADIUS)
+    dtheta_dp = (c * binormal - s * reference) / rho2
+    ddtheta0 = math.nan
+    if dp is not None and ddp0 is not None:
+        ds, dc = float(dp @ binormal), float(dp @ reference)
+        num = c * ds - s * dc
+        ddtheta0 = ((c * float(ddp0 @ binormal) - s * float(ddp0 @ reference)) / rho2
+                    - 2.0 * num * (s * ds + c * dc) / rho2**2)
+    return math.atan2(s, c), dtheta_dp, ddtheta0
 
 
 # --------------------------------------------------------------------------------------------
@@ -361,20 +399,11 @@ class ClosedChainModel:
             out.append(rel.translation.copy() if loop.type == "spherical" else pin.log6(rel).vector)
         return np.concatenate(out) if out else np.zeros(0)
 
-    def _azimuth_terms(self, data: pin.Data, k: int):
+    def _azimuth(self, data: pin.Data, k: int, dp=None, ddp0=None):
         c = self.couplings[k]
         p = data.oMf[self.coupling_frames[k]].translation
-        b = np.cross(c.axis, c.reference)
-        s, co = float(p @ b), float(p @ c.reference)
-        rho2 = s * s + co * co
-        if rho2 < _AZIMUTH_MIN_RADIUS**2:
-            raise SingularPoseError(
-                f"coupling {c.name!r}: the point is on the axis line through the world origin "
-                f"(distance {math.sqrt(rho2):.3g} m); its azimuth is undefined",
-                measure=math.sqrt(rho2),
-                threshold=_AZIMUTH_MIN_RADIUS,
-            )
-        return c, b, s, co, rho2
+        return c, azimuth_derivatives(p, dp, ddp0, np.cross(c.axis, c.reference), c.reference,
+                                      c.name)
 
     def coupling_residual(self, q: Any, data: pin.Data | None = None) -> np.ndarray:
         """Residual ``q[joint] - atan2(p . (a x r), p . r)`` of each coupling, wrapped to (-pi, pi].
@@ -394,9 +423,9 @@ class ClosedChainModel:
         pin.framesForwardKinematics(self.model, data, q)
         out = np.zeros(len(self.couplings))
         for k in range(len(self.couplings)):
-            c, _b, s, co, _ = self._azimuth_terms(data, k)
+            c, (theta, _, _) = self._azimuth(data, k)
             jq = self.model.idx_qs[self.model.getJointId(c.joint)]
-            err = q[jq] - math.atan2(s, co)
+            err = q[jq] - theta
             out[k] = -math.remainder(-err, 2.0 * math.pi)  # wrap to (-pi, pi]
         return out
 
@@ -416,11 +445,10 @@ class ClosedChainModel:
         pin.updateFramePlacements(self.model, data)
         out = np.zeros((len(self.couplings), self.model.nv))
         for k in range(len(self.couplings)):
-            c, b, s, co, rho2 = self._azimuth_terms(data, k)
+            c, (_, dtheta_dp, _) = self._azimuth(data, k)
             jac = pin.getFrameJacobian(
                 self.model, data, self.coupling_frames[k], pin.LOCAL_WORLD_ALIGNED
             )[:3]
-            dtheta_dp = (co * b - s * c.reference) / rho2
             out[k] = -dtheta_dp @ jac
             out[k, self.model.idx_vs[self.model.getJointId(c.joint)]] += 1.0
         return out
@@ -446,17 +474,12 @@ class ClosedChainModel:
         pin.updateFramePlacements(self.model, data)
         out = np.zeros(len(self.couplings))
         for k in range(len(self.couplings)):
-            c, b, s, co, rho2 = self._azimuth_terms(data, k)
             fid = self.coupling_frames[k]
             dp = pin.getFrameVelocity(self.model, data, fid, pin.LOCAL_WORLD_ALIGNED).linear
             ddp = pin.getFrameClassicalAcceleration(
                 self.model, data, fid, pin.LOCAL_WORLD_ALIGNED
             ).linear
-            ds, dc = float(dp @ b), float(dp @ c.reference)
-            dds, ddc = float(ddp @ b), float(ddp @ c.reference)
-            num = co * ds - s * dc
-            ddtheta = (co * dds - s * ddc) / rho2 - 2.0 * num * (s * ds + co * dc) / rho2**2
-            out[k] = -ddtheta
+            out[k] = -self._azimuth(data, k, dp, ddp)[1][2]
         return out
 
     def residual(self, q: Any) -> np.ndarray:
