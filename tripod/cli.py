@@ -88,36 +88,9 @@ def _samples_arg(text: str) -> int:
 # --------------------------------------------------------------------------------------------
 # forces along the packaging move
 # --------------------------------------------------------------------------------------------
-def _forces_pinocchio(params: Parameters, variant: str, t: np.ndarray) -> dict[str, Any]:
-    """Inverse dynamics of the Pinocchio model along the packaging parabola at times ``t``."""
-    from . import Tripod
-    from .trajectories import PackagingParabola
-
-    defaults = Parameters().as_dict()
-    overrides = {k: v for k, v in params.as_dict().items() if v != defaults[k]}
-    robot = Tripod(variant=variant, **overrides)
-    traj = PackagingParabola.from_params(robot.params)
-    n = t.size
-    lengths = np.empty((n, 3))
-    rates = np.empty((n, 3))
-    forces = np.empty((n, 3))
-    torques: np.ndarray | None = np.empty((n, 3)) if variant == "full" else None
-    for k, tk in enumerate(t):
-        s = traj.sample(float(tk))
-        q, v, a = robot.state_from_point(s.p, s.dp, s.ddp)
-        res = robot.inverse_dynamics(q, v, a)
-        lengths[k] = robot.lengths(q)
-        rates[k] = robot.length_rates(q, v)
-        forces[k] = res.F
-        if torques is not None:
-            if res.servo_torques is None:
-                raise TripodError("the full model returned no servo torques")
-            torques[k] = res.servo_torques
-    return {"t": t, "l": lengths, "ldot": rates, "F": forces, "servo_torques": torques}
-
-
-def _forces_paper(params: Parameters, variant: str, t: np.ndarray, route: str) -> dict[str, Any]:
-    """The paper's formulas (corrected or as printed), from :mod:`tripod.figures`."""
+def _forces(params: Parameters, variant: str, t: np.ndarray, route: str) -> dict[str, Any]:
+    """Lengths, rates, forces and servo torques along the move by ``route``
+    (:func:`tripod.figures.forces_along_move`: the Pinocchio model or the paper's formulas)."""
     from .figures import forces_along_move
 
     out = forces_along_move(params, t, route=route, variant=variant)
@@ -157,10 +130,7 @@ def compute_forces(
     if tau is not None:
         params = params.replace(tau=tau)
     t = np.linspace(0.0, params.tau, samples)
-    if route == "pinocchio":
-        out = _forces_pinocchio(params, model, t)
-    else:
-        out = _forces_paper(params, model, t, route)
+    out = _forces(params, model, t, route)
     result: dict[str, Any] = {"t": t}
     for key in ("l", "ldot", "F"):
         arr = np.asarray(out[key], dtype=float)
