@@ -166,16 +166,21 @@ class ConstrainedDynamics:
 
     def residual(self, q) -> np.ndarray:
         """phi(q) (nc,): m for loop rows, rad for coupling rows; 0 on the constraint manifold."""
+        pin.forwardKinematics(self.model, self.data, q)
+        return self._residual_from_kinematics(q)
+
+    def _residual_from_kinematics(self, q) -> np.ndarray:
+        """phi(q) from the joint placements already in ``self.data`` (only the frames the rows
+        use are placed, each once)."""
         model, data = self.model, self.data
-        pin.framesForwardKinematics(model, data, q)
+        pos = [pin.updateFramePlacement(model, data, fid).translation for fid in self._frames]
         out = np.empty(self.nc)
         k = 0
-        for fp, fs in self.rows.loops:
-            out[k:k + 3] = data.oMf[fp].translation - data.oMf[fs].translation
+        for sp, ss in self._loop_slots:
+            out[k:k + 3] = pos[sp] - pos[ss]
             k += 3
-        for jq, fid, axis, ref in self.rows.couplings:
-            theta, _, _ = azimuth_derivatives(data.oMf[fid].translation, None, None,
-                                              np.cross(axis, ref), ref)
+        for jq, sl, ref, b in self._coupling_slots:
+            theta, _, _ = azimuth_derivatives(pos[sl], None, None, b, ref)
             out[k] = q[jq] - theta
             k += 1
         return out
@@ -227,18 +232,23 @@ class ConstrainedDynamics:
         return J.copy(), gamma.copy()
 
     # --- forward dynamics --------------------------------------------------------------------
-    def forward(self, q, v, u, *, baumgarte: tuple[float, float] | None = None
-                ) -> ForwardDynamicsResult:
+    def forward(self, q, v, u, *, baumgarte: tuple[float, float] | None = None,
+                residual: np.ndarray | None = None) -> ForwardDynamicsResult:
         """Accelerations and multipliers for efforts ``u`` (nu,) by Pinocchio's KKT solver.
 
         Args:
             baumgarte: ``(Kp, Kd)`` in 1/s^2 and 1/s to stabilise drift (simulation); ``None``
                 for the exact index-1 dynamics.
+            residual: phi(q) (nc,) for the Baumgarte position term when the caller has it (for
+                example in closed form); computed from the model otherwise.
         """
         J, gamma = self._jacobian(q, v, drift=True)
         if baumgarte is not None:
             kp, kd = baumgarte
-            gamma = gamma + kd * (J @ v) + kp * self.residual(q)
+            if residual is None:
+                # the kinematics of q are in self.data already (from _jacobian)
+                residual = self._residual_from_kinematics(q)
+            gamma = gamma + kd * (J @ v) + kp * residual
         tau = self.S.T @ u - self.friction * v
         a = pin.forwardDynamics(self.model, self.data, q, v, tau, J, gamma, 0.0)
         lam = self.data.lambda_c.copy()
