@@ -186,3 +186,19 @@ def test_energy_conserved_under_gravity_short_fall():
     assert robot.energy(q1, v1)[0] > 1.0
     assert dE < 1e-8
     assert drift < 1e-10
+
+
+def test_baumgarte_terms_pull_back_a_violated_pose(full):
+    """Off the manifold, the Baumgarte-stabilised acceleration satisfies
+    J a + gamma + Kd J v + Kp phi = 0, and a caller-supplied residual gives the same result."""
+    q, v, _ = full.state_from_point([0.1, 0.05, 0.95], [0.05, 0.0, 0.02], np.zeros(3))
+    q = q.copy()
+    q[full.index("delta1")] += 1e-4  # opens loop 1 by ~0.1 mm
+    phi = full.constraint_residual(q)
+    assert np.max(np.abs(phi)) > 1e-5
+    kp, kd = 400.0, 40.0
+    fd = full.dynamics.forward(q, v, np.zeros(6), baumgarte=(kp, kd))
+    J, gamma = full.dynamics.jacobian_drift(q, v)
+    np.testing.assert_allclose(J @ fd.a + gamma + kd * (J @ v) + kp * phi, 0.0, atol=1e-9)
+    given = full.dynamics.forward(q, v, np.zeros(6), baumgarte=(kp, kd), residual=phi)
+    np.testing.assert_allclose(given.a, fd.a, atol=1e-12)
