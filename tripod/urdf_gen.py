@@ -75,11 +75,15 @@ def _joint(name: str, jtype: str, parent: str, child: str, xyz=(0.0, 0.0, 0.0),
     return s + "  </joint>\n"
 
 
-def generate_urdf(params: Parameters | None = None) -> str:
+def generate_urdf(params: Parameters | None = None, node_chain: str = "cartesian") -> str:
     """The tripod's URDF as a string, loop closures included.
 
     Args:
         params: Parameter set; the v1 defaults when ``None``.
+        node_chain: ``"cartesian"`` (the project's model: sliders x_M, y_M, z_M, the angle gamma
+            and the f10 coupling; one joint per paper coordinate) or ``"polar"`` (slider y_M,
+            azimuth theta, radius rho: f10 holds by construction, no coupling element; used by
+            :mod:`tripod.polar` for fast simulation).
 
     Returns:
         The URDF text. Passive joints carry ``effort="0" velocity="0"`` (unrated); the rods carry
@@ -125,17 +129,34 @@ def generate_urdf(params: Parameters | None = None) -> str:
             _inertial(p.m_rod, (0.0, 0.0, -l0 / 2), p.I_r, p.I_r, 0.0),
             _visual(f'<cylinder radius="0.025" length="{_f(l0)}"/>', (0.0, 0.0, -l0 / 2), "rod"),
         ))
-    # Node chain: x_M, y_M, z_M sliders (massless), then the constructive angle gamma.
-    for axis_name, axis, lim, parent, child in (
-        ("x", (1.0, 0.0, 0.0), (-reach, reach), "base", "node_x_slider"),
-        ("y", (0.0, 1.0, 0.0), (-reach, reach), "node_x_slider", "node_y_slider"),
-        ("z", (0.0, 0.0, 1.0), (0.0, reach), "node_y_slider", "node_z_slider"),
-    ):
-        out.append(_joint(f"node_{axis_name}", "prismatic", parent, child, axis=axis,
-                          limit=(*lim, 0.0, 0.0)))
-        out.append(_link(child))
-    out.append(_joint("node_gamma", "revolute", "node_z_slider", "node", axis=(0.0, 1.0, 0.0),
-                      limit=(-p.cardan_limit, p.cardan_limit, 0.0, 0.0)))
+    if node_chain == "cartesian":
+        # Node chain: x_M, y_M, z_M sliders (massless), then the constructive angle gamma.
+        for axis_name, axis, lim, parent, child in (
+            ("x", (1.0, 0.0, 0.0), (-reach, reach), "base", "node_x_slider"),
+            ("y", (0.0, 1.0, 0.0), (-reach, reach), "node_x_slider", "node_y_slider"),
+            ("z", (0.0, 0.0, 1.0), (0.0, reach), "node_y_slider", "node_z_slider"),
+        ):
+            out.append(_joint(f"node_{axis_name}", "prismatic", parent, child, axis=axis,
+                              limit=(*lim, 0.0, 0.0)))
+            out.append(_link(child))
+        out.append(_joint("node_gamma", "revolute", "node_z_slider", "node",
+                          axis=(0.0, 1.0, 0.0),
+                          limit=(-p.cardan_limit, p.cardan_limit, 0.0, 0.0)))
+    elif node_chain == "polar":
+        # y_M slider, then the azimuth theta about world y through the line x = z = 0, then the
+        # radius rho along the turned z axis: M = (rho sin theta, y, rho cos theta) and the node
+        # is turned by Ry(theta), so f10 (gamma = theta = atan(x/z)) holds by construction.
+        out.append(_joint("node_y", "prismatic", "base", "node_y_slider", axis=(0.0, 1.0, 0.0),
+                          limit=(-reach, reach, 0.0, 0.0)))
+        out.append(_link("node_y_slider"))
+        out.append(_joint("node_theta", "revolute", "node_y_slider", "node_theta_link",
+                          axis=(0.0, 1.0, 0.0),
+                          limit=(-p.cardan_limit, p.cardan_limit, 0.0, 0.0)))
+        out.append(_link("node_theta_link"))
+        out.append(_joint("node_rho", "prismatic", "node_theta_link", "node",
+                          axis=(0.0, 0.0, 1.0), limit=(0.0, reach, 0.0, 0.0)))
+    else:
+        raise ValueError(f"node_chain must be 'cartesian' or 'polar', got {node_chain!r}")
     out.append(_link("node", _inertial(p.m4, (0.0, 0.0, 0.0), p.I_node, p.I_node, p.I_node),
                      _visual('<sphere radius="0.04"/>', (0.0, 0.0, 0.0), "node")))
     half = p.servo_range / 2
@@ -168,15 +189,16 @@ def generate_urdf(params: Parameters | None = None) -> str:
             '    <axis xyz="0 0 1"/>\n'
             "  </loop>\n"
         )
-    out.append(
-        "  <!-- f10 of (4): the constructive angle gamma = atan(x_M / z_M). -->\n"
-        '  <coupling name="f10_constructive_angle" type="azimuth">\n'
-        '    <joint name="node_gamma"/>\n'
-        '    <point link="node" xyz="0 0 0"/>\n'
-        '    <axis xyz="0 1 0"/>\n'
-        '    <reference xyz="0 0 1"/>\n'
-        "  </coupling>\n"
-    )
+    if node_chain == "cartesian":
+        out.append(
+            "  <!-- f10 of (4): the constructive angle gamma = atan(x_M / z_M). -->\n"
+            '  <coupling name="f10_constructive_angle" type="azimuth">\n'
+            '    <joint name="node_gamma"/>\n'
+            '    <point link="node" xyz="0 0 0"/>\n'
+            '    <axis xyz="0 1 0"/>\n'
+            '    <reference xyz="0 0 1"/>\n'
+            "  </coupling>\n"
+        )
     out.append("</robot>\n")
     return "".join(out)
 
