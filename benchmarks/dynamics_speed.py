@@ -5,11 +5,14 @@ For each variant it times, side by side in one run and on the same model and sta
 * ``Tripod.forward_dynamics`` and ``Tripod.inverse_dynamics`` (the public API, input checks on);
 * ``pin.rnea`` and ``pin.constraintDynamics`` (the three loops as CONTACT_3D) -- the raw calls;
 * ``pin.forwardDynamics`` with a given J and gamma (the KKT call the API makes, without the
-  assembly of J and gamma in Python).
+  assembly of J and gamma in Python);
+* for ``full``, :class:`tripod.polar.PolarForwardDynamics` (the simulator's route: the same
+  mechanism on a polar node tree, f10 by construction, ``pin.constraintDynamics``).
 
 It prints the ratios API / raw. The target of issue 2 is < 3x the raw calls; the inverse dynamics
 of a closed chain needs the constraint Jacobian and a linear solve on top of ``rnea``, so its
-ratio to ``rnea`` alone is reported as measured. Run::
+ratio to ``rnea`` alone is reported as measured. The machine's other load moves the microseconds
+but not much the ratios, which are measured side by side. Run::
 
     python benchmarks/dynamics_speed.py [--repeat N]
 """
@@ -24,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 import tripod
+from tripod.polar import PolarForwardDynamics
 
 STATES = [
     ([0.0347, 0.0696, 0.868], [0.05, -0.02, 0.03], [0.3, 0.1, -0.2]),
@@ -71,6 +75,13 @@ def bench_variant(variant: str, number: int, repeat: int) -> dict[str, float]:
         "pin.forwardDynamics(J, gamma)": per_call_us(loop(lambda q, v, a, r, J, g, tau: pin.forwardDynamics(
             model, raw, q, v, tau, J, g, 0.0)), number, repeat) / n,
     }
+    if variant == "full":
+        polar = PolarForwardDynamics(robot)
+
+        def polar_call(q, v, a, r, *_):
+            return polar.forward(q, v, np.concatenate([r.F, r.servo_torques]))
+
+        out["PolarForwardDynamics.forward"] = per_call_us(loop(polar_call), number, repeat) / n
     return out
 
 
@@ -90,8 +101,15 @@ def main(argv: list[str] | None = None) -> int:
                   f"{us / r['pin.constraintDynamics']:.2f} |")
         print(f"| {variant} | **forward / constraintDynamics** | | | "
               f"**{r['forward_dynamics'] / r['pin.constraintDynamics']:.2f}** |")
-    print("\nconstraintDynamics closes only the three loops (it cannot express f10); on the full "
-          "model it is timed for reference, the API uses pin.forwardDynamics with the f10 row.")
+        if "PolarForwardDynamics.forward" in r:
+            print(f"| {variant} | **polar forward / constraintDynamics** | | | "
+                  f"**{r['PolarForwardDynamics.forward'] / r['pin.constraintDynamics']:.2f}** |")
+    print("\nTripod.forward_dynamics calls pin.constraintDynamics (reduced: on the model itself; full: "
+          "on the polar node tree, where f10 holds by construction) and adds the multipliers and "
+          "J^T lambda from one rnea; its KKT route with every row (pin.forwardDynamics) is the "
+          "'pin.forwardDynamics(J, gamma)' line plus the Python assembly of J and gamma. "
+          "Inverse dynamics needs J, its drift (consistency check) and a linear solve on top of "
+          "rnea.")
     return 0
 
 

@@ -79,14 +79,21 @@ def test_forward_dynamics_of_inverse_forces_returns_accelerations(full, reduced,
 
 
 @settings(max_examples=50, deadline=None)
-@given(points, rates, st.lists(st.floats(-500, 500), min_size=3, max_size=3))
-def test_kkt_route_matches_pinocchio_constraint_dynamics(reduced, p, dp, F):
-    """For the reduced model (loops only) Pinocchio's KKT solver with our J, gamma and its
-    native ``constraintDynamics`` on the same CONTACT_3D closures give the same accelerations."""
-    q, v, _ = reduced.state_from_point(p, dp, np.zeros(3))
-    a_kkt = reduced.forward_dynamics(q, v, F).a
-    a_pin = reduced.dynamics.forward_pinocchio(q, v, np.asarray(F))
-    np.testing.assert_allclose(a_kkt, a_pin, atol=1e-9)
+@given(points, rates, angles, angle_rates, st.lists(st.floats(-500, 500), min_size=3, max_size=3),
+       st.lists(st.floats(-3, 3), min_size=3, max_size=3))
+def test_kkt_route_matches_pinocchio_constraint_dynamics(full, reduced, p, dp, g, dg, F, T):
+    """Tripod.forward_dynamics (pin.constraintDynamics: directly for reduced, on the polar node
+    tree for full) and the KKT route with every row (our J and gamma, pin.forwardDynamics) give
+    the same accelerations, multipliers and J^T lambda (1e-9: ~1e4 ulp of ~1e2 entries)."""
+    for robot, args, servo in ((reduced, (), None), (full, (g, dg, np.zeros(3)), T)):
+        q, v, _ = robot.state_from_point(p, dp, np.zeros(3), *args)
+        fast = robot.forward_dynamics(q, v, F, servo)
+        u = np.concatenate([F, T]) if servo is not None else np.asarray(F)
+        kkt = robot.dynamics.forward(q, v, u)
+        np.testing.assert_allclose(fast.a, kkt.a, atol=1e-9)
+        np.testing.assert_allclose(fast.lambda_, kkt.lambda_, atol=1e-8)
+        np.testing.assert_allclose(fast.generalized_constraint_force,
+                                   kkt.generalized_constraint_force, atol=1e-8)
 
 
 def test_positive_force_lengthens_leg(full):

@@ -30,7 +30,7 @@ def test_polar_tree_matches_the_kkt_route(full, polar, p, dp, g, dg, u):
     and the full model's KKT route with the f10 row give the same accelerations. Both solve a
     well-conditioned 26-row system on ~1e2 m/s^2 entries: 1e-9 is ~1e4 ulp (measured 9e-13)."""
     q, v, _ = full.state_from_point(p, dp, np.zeros(3), g, dg, np.zeros(3))
-    a_kkt = full.forward_dynamics(q, v, u[:3], u[3:]).a
+    a_kkt = full.dynamics.forward(q, v, u).a  # the KKT route, not Tripod.forward_dynamics
     np.testing.assert_allclose(polar.forward(q, v, u), a_kkt, atol=1e-9)
 
 
@@ -39,7 +39,7 @@ def test_loop_forces_match_the_kkt_multipliers(full, polar):
     constraint p_rod_i = p_M, same world-aligned frame and sign)."""
     q, v, _ = full.state_from_point([0.1, 0.05, 0.95], [0.05, -0.02, 0.03], np.zeros(3))
     u = np.array([-60.0, -100.0, -60.0, 0.01, 0.0, 0.0])
-    lam = full.forward_dynamics(q, v, u[:3], u[3:]).lambda_
+    lam = full.dynamics.forward(q, v, u).lambda_  # the KKT route
     polar.forward(q, v, u)
     np.testing.assert_allclose(polar.loop_forces, lam[:9], atol=1e-8)
 

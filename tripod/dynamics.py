@@ -261,13 +261,23 @@ class ConstrainedDynamics:
     def forward_pinocchio(self, q, v, u) -> np.ndarray:
         """Accelerations by ``pin.constraintDynamics`` (loops only; couplings are ignored).
 
-        The independent second route for models without couplings (the reduced tripod).
+        The fast route for models without couplings (the reduced tripod); the loop forces of the
+        call are then :attr:`loop_forces`.
         """
         if self.rows.couplings:
             raise TripodError("forward_pinocchio handles loops only; this model has couplings")
         tau = self.S.T @ u - self.friction * v
-        return pin.constraintDynamics(self.model, self._cdata, q, v, tau, self._cms, self._cds,
-                                      self._prox).copy()
+        a = pin.constraintDynamics(self.model, self._cdata, q, v, tau, self._cms, self._cds,
+                                   self._prox)
+        if not math.isfinite(a.sum()):
+            raise SingularPoseError("forward dynamics gave a non-finite acceleration",
+                                    measure=0.0, threshold=0.0)
+        return a.copy()
+
+    @property
+    def loop_forces(self) -> np.ndarray:
+        """Loop multipliers (world-aligned, N) of the last :meth:`forward_pinocchio` call."""
+        return np.array(self._cdata.lambda_c)
 
     # --- inverse dynamics --------------------------------------------------------------------
     def inverse(self, q, v, a, *, check: bool = True, tol: float = 1e-6) -> InverseDynamicsResult:

@@ -18,20 +18,23 @@ spherical loops, which ``pin.constraintDynamics`` solves natively in C++.
     gamma'' = theta'' (- Kd (gamma' - theta') - Kp (gamma - theta) with Baumgarte gains)
 
 It is the same physics (``tests/test_polar.py`` checks it against the KKT route to round-off) at a
-fraction of the cost; :class:`tripod.simulation.Plant` uses it for its integration.
+fraction of the cost; :meth:`tripod.Tripod.forward_dynamics` and the simulator use it.
 """
 
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from .exceptions import ParameterError, SingularPoseError
 from .loader import load_urdf
-from .robot import Tripod
 from .urdf_gen import generate_urdf
+
+if TYPE_CHECKING:
+    from .robot import Tripod
 
 __all__ = ["PolarForwardDynamics"]
 
@@ -53,7 +56,7 @@ class PolarForwardDynamics:
         ParameterError: ``robot`` is not the full variant.
     """
 
-    def __init__(self, robot: Tripod, baumgarte: tuple[float, float] | None = None):
+    def __init__(self, robot: "Tripod", baumgarte: tuple[float, float] | None = None):
         if robot.variant != "full":
             raise ParameterError("PolarForwardDynamics needs the full model (variant='full')")
         self.robot = robot

@@ -22,6 +22,7 @@ from .dynamics import ConstrainedDynamics, ConstraintRowSpec, ForwardDynamicsRes
 from .exceptions import NearSingularWarning, ParameterError
 from .loader import ClosedChainModel, load_urdf
 from .parameters import Parameters
+from .polar import PolarForwardDynamics
 from .urdf_gen import generate_urdf
 
 __all__ = ["Tripod", "TripodInverseDynamics", "VARIANTS"]
@@ -108,6 +109,7 @@ class Tripod:
         self.data = self.dynamics.data
         self._energy_data = model.createData()
         self.frame_E = model.getFrameId("E")
+        self._polar = PolarForwardDynamics(self) if variant == "full" else None
 
     def _reduce(self, model: pin.Model) -> pin.Model:
         """Lock gamma, psi, alpha, beta at 0 (gripper at the world orientation) and replace the
@@ -281,6 +283,13 @@ class Tripod:
                          baumgarte: tuple[float, float] | None = None) -> ForwardDynamicsResult:
         """Accelerations and constraint forces for actuator forces and servo torques.
 
+        Without ``baumgarte`` the loops are solved by ``pin.constraintDynamics`` in C++: directly
+        for ``reduced``, and on the equivalent polar node tree (:mod:`tripod.polar`, f10 by
+        construction) for ``full``; f10's multiplier is then the generalized force on gamma,
+        since no loop row involves gamma. With ``baumgarte`` the KKT route with every row
+        (:meth:`tripod.dynamics.ConstrainedDynamics.forward`) is used. The tests check the two
+        routes against each other to round-off.
+
         Args:
             q, v: State (nq,), (nv,).
             F: Actuator forces (3,), N (F > 0 lengthens); rod friction -xi dl/dt is added.
@@ -290,8 +299,22 @@ class Tripod:
         Returns:
             :class:`~tripod.dynamics.ForwardDynamicsResult` (a, lambda_, J^T lambda).
         """
-        return self.dynamics.forward(self._vec(q, "q"), self._vec(v, "v"),
-                                     self._efforts(F, servo_torques), baumgarte=baumgarte)
+        q, v = self._vec(q, "q"), self._vec(v, "v")
+        u = self._efforts(F, servo_torques)
+        dyn = self.dynamics
+        if baumgarte is not None:
+            return dyn.forward(q, v, u, baumgarte=baumgarte)
+        tau = dyn.S.T @ u - dyn.friction * v
+        if self._polar is None:
+            a = dyn.forward_pinocchio(q, v, u)
+            lam = dyn.loop_forces
+        else:
+            a = self._polar.forward(q, v, u)
+            lam = self._polar.loop_forces
+        generalized = pin.rnea(self.model, self.data, q, v, a) - tau  # = J^T lambda
+        if self._polar is not None:
+            lam = np.append(lam, generalized[self._iq["gamma"]])
+        return ForwardDynamicsResult(a, lam, generalized)
 
     def inverse_dynamics(self, q, v, a) -> TripodInverseDynamics:
         """Actuator forces, servo torques and constraint forces for a consistent motion.
