@@ -36,12 +36,13 @@ demo-forces: $(STAMP)
 demo-figures: $(STAMP)
 	$(BIN)/tripod figures --out $(FIGURES_DIR)
 
-# The comparison of controllers (SPEC sections 5 and 6). Not written yet: the lead fills in this
-# recipe. Until then it says so and does nothing.
+# The comparison of controllers (SPEC sections 5 and 6): each controller on the packaging move
+# (nominal full plant, 1 kHz), tracking error / forces / voltages against time (docs/tracking.md).
 demo-control: $(STAMP)
-	@echo "demo-control: the controller comparison is not implemented yet (nothing run)."
+	$(BIN)/tripod control --out $(FIGURES_DIR)
 
 test: lint pytest
+	$(BIN)/python benchmarks/tracking.py --quick --json build/tracking_quick.json --guard
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

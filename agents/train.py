@@ -98,6 +98,30 @@ def _policy_kwargs(raw: dict[str, Any] | None) -> dict[str, Any]:
     return kwargs
 
 
+def _resolved_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any]:
+    """The env's constructor defaults updated with ``env_kwargs`` (plain YAML types), so that a
+    run folder stays exact when a default changes later."""
+    import inspect
+
+    import gymnasium
+
+    spec = gymnasium.spec(env_id)
+    entry = spec.entry_point
+    if isinstance(entry, str):
+        import importlib
+
+        mod, _, name = entry.partition(":")
+        entry = getattr(importlib.import_module(mod), name)
+    out: dict[str, Any] = {}
+    for k, p in inspect.signature(entry).parameters.items():
+        if p.default is not inspect.Parameter.empty and k != "render_mode":
+            v = p.default
+            out[k] = list(v) if isinstance(v, tuple) else v
+    out.update(spec.kwargs or {})
+    out.update(env_kwargs)
+    return out
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The command-line parser of :func:`main`."""
     p = argparse.ArgumentParser(prog="python -m agents.train", description=__doc__.split("\n")[0])
@@ -167,7 +191,8 @@ def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
                      tensorboard_log=str(args.tensorboard) if args.tensorboard else None, **kwargs)
 
     # What ran, saved before training so that a crashed run still documents itself.
-    config = {"algo": args.algo, "env_id": args.env_id, **hp}
+    config = {"algo": args.algo, "env_id": args.env_id, **hp,
+              "env_kwargs_resolved": _resolved_env_kwargs(args.env_id, env_kwargs)}
     with open(out / "config.yml", "w") as f:
         yaml.safe_dump(config, f, sort_keys=False)
     with open(out / "args.yml", "w") as f:
@@ -190,8 +215,8 @@ def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
     info = {"wall_clock_s": round(wall, 2), "timesteps": int(model.num_timesteps),
             "steps_per_s": round(model.num_timesteps / wall, 1), "n_envs": n_envs,
             "torch_threads": torch.get_num_threads(), "python": platform.python_version(),
-            "torch": torch.__version__, "stable_baselines3": stable_baselines3.__version__,
-            "gymnasium": gymnasium.__version__, "machine": platform.machine(),
+            "torch": str(torch.__version__), "stable_baselines3": str(stable_baselines3.__version__),
+            "gymnasium": str(gymnasium.__version__), "machine": platform.machine(),
             "processor": platform.processor() or platform.machine()}
     with open(out / "train_info.yml", "w") as f:
         yaml.safe_dump(info, f, sort_keys=False)

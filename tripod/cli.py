@@ -6,6 +6,7 @@ Subcommands::
                    [--route {pinocchio,paper,paper-printed}]
     tripod figures --out DIR
     tripod params  [--markdown]
+    tripod control --out DIR [--controllers NAME ...]
 
 ``tripod forces`` samples the packaging move of ``SPEC.md`` section 4 (the paper's example: a
 parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
@@ -18,6 +19,11 @@ speed or force exceeds the LA36 ratings (``Parameters.v_max``, ``Parameters.F_ma
 ``--route pinocchio`` (the default) uses the Pinocchio model (:class:`tripod.Tripod`); ``paper``
 and ``paper-printed`` use the paper's formulas, as corrected and as printed
 (:func:`tripod.figures.forces_along_move`).
+
+``tripod control`` runs the controllers of ``tripod.benchmarking.CONTROLLERS`` on the packaging
+move (nominal full plant, 1 kHz; ``tripod.simulation``) and writes, for each, the tracking error
+of E, the rod forces and the voltages against time as a PNG in DIR, plus a comparison of the
+errors; it prints the benchmark row of each (``docs/tracking.md``).
 
 Exit codes: 0 success (warnings included), 1 a model error (for example a point outside the
 workspace, or a missing optional module), 2 bad arguments.
@@ -309,6 +315,21 @@ def _cmd_params(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------------
+# closed-loop control demo
+# --------------------------------------------------------------------------------------------
+def _cmd_control(args: argparse.Namespace) -> int:
+    from .benchmarking import markdown_table
+    from .plots import control_demo
+
+    paths, rows = control_demo(Path(args.out), args.controllers)
+    print(markdown_table(rows))
+    for path in paths:
+        print(path)
+    print(f"{len(paths)} figure(s) written to {args.out}", file=sys.stderr)
+    return 0
+
+
+# --------------------------------------------------------------------------------------------
 # parser and entry point
 # --------------------------------------------------------------------------------------------
 def _version() -> str:
@@ -360,6 +381,16 @@ def build_parser() -> argparse.ArgumentParser:
                        "source: 'paper' or 'assumption' (not given by the paper).")
     p.add_argument("--markdown", action="store_true", help="a Markdown table (for the README)")
     p.set_defaults(func=_cmd_params)
+
+    from .benchmarking import CONTROLLERS
+
+    p = sub.add_parser("control", help="closed-loop runs of the controllers, with figures",
+                       description="Run the controllers on the packaging move (nominal full "
+                       "plant, 1 kHz) and write tracking error / force / voltage figures.")
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    p.add_argument("--controllers", nargs="+", choices=CONTROLLERS, default=None,
+                   metavar="NAME", help=f"subset of {', '.join(CONTROLLERS)} (default: all)")
+    p.set_defaults(func=_cmd_control)
     return parser
 
 

@@ -176,7 +176,8 @@ class Tripod:
         branch below the base. Raises :class:`~tripod.exceptions.StrokeError` beyond the stroke."""
         return kin.forward_kinematics_lengths(self.params, lengths)
 
-    def state_from_point(self, p, dp, ddp, gripper=None, dgripper=None, ddgripper=None):
+    def state_from_point(self, p, dp, ddp, gripper=None, dgripper=None, ddgripper=None, *,
+                         check: bool = True):
         """(q, v, a) of every coordinate for a motion of M and of the gripper angles.
 
         Args:
@@ -184,11 +185,14 @@ class Tripod:
             gripper, dgripper, ddgripper: (psi, alpha, beta) and their rates (rad, rad/s,
                 rad/s^2); ``None`` keeps the gripper's world orientation (psi = -gamma,
                 alpha = beta = 0). Rates default to 0 when ``gripper`` is given.
+            check: Validate M against the workspace and the gripper angles against the servo
+                range (``False`` for a pose known to be valid, e.g. one just computed by forward
+                kinematics from measured lengths in a control loop).
 
         Returns:
             ``(q, v, a)``, each (nq,), consistent with the constraints (J a + gamma = 0).
         """
-        ls = kin.leg_state(self.params, p, dp, ddp)
+        ls = kin.leg_state(self.params, p, dp, ddp, check=check)
         p = np.asarray(p, float)
         dp = np.asarray(dp, float)
         ddp = np.asarray(ddp, float)
@@ -207,7 +211,7 @@ class Tripod:
                 x[1, 10:13] = kin.as_finite_vector(dgripper, "dgripper", 3)
             if ddgripper is not None:
                 x[2, 10:13] = kin.as_finite_vector(ddgripper, "ddgripper", 3)
-            if self.variant == "full":
+            if check and self.variant == "full":
                 self._check_servo_range(x[0, 10:13])
         return tuple(self.coords.from_paper(row) for row in x)
 

@@ -1,0 +1,14 @@
+algo: sac
+env_id: tripod/Packaging-v0
+env_kwargs: []
+hyperparams: []
+timesteps: 30000
+seed: 0
+n_envs: null
+vec_env: dummy
+out: agents/pretrained/sac_residual
+tensorboard: null
+no_progress: true
+device: cpu
+threads: 1
+verbose: 0

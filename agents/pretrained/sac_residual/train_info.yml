@@ -1,0 +1,11 @@
+wall_clock_s: 352.62
+timesteps: 30000
+steps_per_s: 85.1
+n_envs: 1
+torch_threads: 1
+python: 3.11.7
+torch: 2.13.0+cpu
+stable_baselines3: 2.9.2
+gymnasium: 1.4.0
+machine: x86_64
+processor: x86_64

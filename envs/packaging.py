@@ -1,0 +1,551 @@
+"""The packaging task of the tripod as a gymnasium environment (``tripod/Packaging-v0``).
+
+The env wraps :class:`tripod.simulation.Plant` (the full constrained model with the actuators) and
+the paper's packaging move (7); see :class:`PackagingEnv` for the spaces, rewards and arguments.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from tripod.exceptions import TripodError
+from tripod.parameters import Parameters
+from tripod.trajectories import PackagingParabola
+
+__all__ = [
+    "PackagingEnv",
+    "EpisodeOptions",
+    "ACTION_MODES",
+    "OBSERVATION_NAMES",
+    "OBSERVATION_SCALES",
+    "DEFAULT_MAX_EPISODE_STEPS",
+]
+
+#: Action modes of :class:`PackagingEnv`.
+ACTION_MODES = ("voltage", "residual")
+#: Steps of the default episode: tau = 3.2 s at control_dt = 10 ms.
+DEFAULT_MAX_EPISODE_STEPS = 320
+
+#: Names of the observation entries, in order.
+OBSERVATION_NAMES = (
+    *(f"e_l{i}" for i in (1, 2, 3)),        # l_pr - l_meas
+    *(f"e_dl{i}" for i in (1, 2, 3)),       # dl_pr - dl_meas
+    *(f"l{i}_pr" for i in (1, 2, 3)),       # (l_pr - l_mid) / half stroke
+    *(f"dl{i}_pr" for i in (1, 2, 3)),
+    *(f"ddl{i}_pr" for i in (1, 2, 3)),
+    "phase",
+    *(f"prev_action{i}" for i in (1, 2, 3)),
+)
+#: Scale of each observation entry (entry = quantity / scale), SI units; see the class docstring.
+OBSERVATION_SCALES = np.array(
+    [0.005] * 3 + [0.02] * 3 + [0.175] * 3 + [0.16] * 3 + [0.5] * 3 + [1.0] + [1.0] * 3)
+_OBS_BOUND = 10.0
+
+
+@dataclass(frozen=True)
+class EpisodeOptions:
+    """The physical conditions of one episode (what ``reset(options=...)`` can fix).
+
+    Attributes:
+        payload_mass: True payload mass m_w, kg (the compensating controller assumes 2 kg).
+        friction_scale: Factor on the rod friction xi (1 = nominal).
+        noise_std: Potentiometer noise standard deviation, m.
+        seed: Seed of the plant's sensor noise (``None``: drawn from ``np_random``).
+    """
+
+    payload_mass: float
+    friction_scale: float
+    noise_std: float
+    seed: int | None = None
+
+
+class PackagingEnv(gym.Env):
+    r"""
+    ## Description
+    The tripod parallel manipulator carries a payload from the container to the conveyor along the
+    paper's parabola (7) in the vertical plane y = y0, in tau = 3.2 s, with the gripper keeping its
+    world orientation. The plant is :class:`tripod.simulation.Plant`: the **full** constrained model
+    (16 coordinates, 10 constraints) driven through the LA36 actuator characteristic (21) with the
+    24 V limit, stroke end-stops, servo loops on the gripper and potentiometer noise. The agent
+    sees only what the paper's controller sees: the measured leg lengths and rates, and the
+    programmed motion. The goal is to keep the gripper's point E on the programmed path, in
+    particular when the payload mass and the friction differ from the values the compensating
+    controller assumes (2 kg, 100 N s/m).
+
+    One `step` is one control period `control_dt` (10 ms by default): the voltages are held for
+    `round(control_dt / physics_dt)` plant steps of `physics_dt` (1 ms, RK4).
+
+    ## Action Space
+    The action space is a `Box(-1, 1, (3,), float32)`, one entry per actuator (legs 1, 2, 3 at the
+    base points A, B, C). It is scaled inside:
+
+    | Num | `action_mode="voltage"`        | `action_mode="residual"`                             | Unit |
+    |-----|--------------------------------|------------------------------------------------------|------|
+    | 0   | u_1 = 24 a_0                   | u_1 = u_1^comp + `residual_scale` a_0                 | V    |
+    | 1   | u_2 = 24 a_1                   | u_2 = u_2^comp + `residual_scale` a_1                 | V    |
+    | 2   | u_3 = 24 a_2                   | u_3 = u_3^comp + `residual_scale` a_2                 | V    |
+
+    u^comp is the compensating controller (19)-(21) (`tripod.controllers.CompensatingController`,
+    reduced model, nominal 2 kg payload, built for the env's `control_dt`) evaluated at the same
+    instant on the same readings; a zero residual action is exactly that controller (the env
+    reproduces `tripod.benchmarking.run_spec` with it, tested). The sum is clipped to +-u_max =
+    24 V. The gripper is always held by its servo loop at psi = -gamma, alpha = beta = 0 (servo
+    targets: the compensating controller's in residual mode, the programmed angles with the
+    servo's rate lead in voltage mode).
+
+    ## Observation Space
+    The observation is a `Box(-10, 10, (19,), float32)`; each entry is a physical quantity divided
+    by the stated scale, then clipped to +-10. l_pr(t) are the programmed leg lengths (inverse
+    kinematics of the path of M), l_meas and dl_meas the potentiometer readings.
+
+    | Num   | Observation                                         | Scale       | Unit of the quantity |
+    |-------|-----------------------------------------------------|-------------|----------------------|
+    | 0-2   | length error l_pr - l_meas, legs 1-3                | 0.005       | m                    |
+    | 3-5   | rate error dl_pr - dl_meas, legs 1-3                | 0.02        | m/s                  |
+    | 6-8   | programmed length l_pr - (l0 + stroke/2)            | 0.175       | m                    |
+    | 9-11  | programmed rate dl_pr                               | 0.16        | m/s                  |
+    | 12-14 | programmed acceleration ddl_pr                      | 0.5         | m/s^2                |
+    | 15    | phase 2 min(t / tau, 1) - 1 (-1 start, +1 end)      | 1           | -                    |
+    | 16-18 | previous action (0 after reset)                     | 1           | -                    |
+
+    ## Rewards
+    The reward is ***reward*** *=* *tracking + effort + smoothness + termination*, each term
+    returned in `info` (`reward_tracking`, ...), already multiplied by its weight:
+
+    - *tracking*: $-w_{track} \|E - E_{pr}\| / 0.01$ m, the position error of E (m) after the
+      step, in cm;
+    - *effort*: $-w_{effort} \overline{(u / u_{max})^2}$, mean over the three applied voltages;
+    - *smoothness*: $-w_{smooth} \overline{(a_t - a_{t-1})^2}$, mean over the three action
+      entries (a_{-1} = 0);
+    - *termination*: on the step that terminates, $-$(`termination_penalty` $+ w_{track}$
+      (`max_tracking_error` / 0.01) $n_{left}$), with $n_{left}$ the steps left until tau: the
+      penalty plus the largest tracking cost of the rest of the move, so that ending an episode
+      early never pays; 0 otherwise.
+
+    ## Starting State
+    At rest at the start of the move (M at (34.7, 69.6, 868) mm), every coordinate consistent with
+    the constraints. The state is deterministic; the randomness is in the physical conditions
+    (payload, friction, noise, see `Arguments`) and the sensor noise.
+
+    ## Episode End
+    ### Termination
+    With the termination reward, when (a) the plant reports an event (a rod hits a stroke
+    end-stop, a servo leaves its range, the loop residual exceeds 1 mm, a singular or non-finite
+    state), (b) the position error of E exceeds `max_tracking_error` (50 mm), or (c) the state
+    becomes non-finite or the plant or the compensating controller raises. The reason is in
+    `info["termination"]` (``None`` otherwise); `info` also has `tracking_error` (m), `voltages`
+    (V) and `t` (s).
+
+    ### Truncation
+    Only by the time limit: `max_episode_steps` = 320 at registration (3.2 s at 10 ms). Stepping
+    past tau holds the end point as the reference.
+
+    ## Arguments
+    Passed to `gymnasium.make("tripod/Packaging-v0", ...)` or to the constructor:
+
+    | Parameter             | Type            | Default      | Description                              |
+    |-----------------------|-----------------|--------------|------------------------------------------|
+    | `action_mode`         | **str**         | `"residual"` | `"voltage"` or `"residual"`              |
+    | `control_dt`          | **float**       | `0.01`       | control period, s                        |
+    | `physics_dt`          | **float**       | `0.001`      | plant step, s                            |
+    | `residual_scale`      | **float**       | `1.0`        | voltage of a full residual action, V     |
+    | `tracking_weight`     | **float**       | `1.0`        | weight of the tracking term              |
+    | `effort_weight`       | **float**       | `0.1`        | weight of the effort term                |
+    | `smoothness_weight`   | **float**       | `0.1`        | weight of the smoothness term            |
+    | `termination_penalty` | **float**       | `100.0`      | reward subtracted on termination         |
+    | `max_tracking_error`  | **float**       | `0.05`       | error of E that terminates, m            |
+    | `randomize_payload`   | **bool**        | `False`      | draw m_w from `payload_range` per reset  |
+    | `payload_range`       | **tuple**       | `(0.0, 5.0)` | payload range, kg (SPEC 6)               |
+    | `randomize_friction`  | **bool**        | `False`      | draw the xi factor from `friction_range` |
+    | `friction_range`      | **tuple**       | `(0.5, 1.5)` | factor on xi = 100 N s/m (SPEC 6)        |
+    | `sensor_noise_std`    | **float**       | `0.0`        | potentiometer noise std, m               |
+    | `render_mode`         | **str \| None** | `None`       | `"rgb_array"` or `"human"`               |
+    | `width`               | **int**         | `480`        | frame width, px                          |
+    | `height`              | **int**         | `480`        | frame height, px                         |
+
+    Without randomisation the payload is 2 kg and the friction nominal. Every random draw comes
+    from `self.np_random` (seeded by `reset(seed=...)`). `reset(options=...)` fixes the episode:
+    `options={"episode": spec}` with a `tripod.benchmarking.EpisodeSpec` (or an
+    :class:`EpisodeOptions`), or the keys `payload_mass`, `friction_scale`, `noise_std`,
+    `noise_seed` directly; given values override the randomisation for that episode.
+
+    ## Version History
+    * v0: Initial version (full plant, voltage and residual modes, SPEC 6 randomisation).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
+
+    def __init__(
+        self,
+        action_mode: str = "residual",
+        control_dt: float = 0.01,
+        physics_dt: float = 0.001,
+        residual_scale: float = 1.0,
+        tracking_weight: float = 1.0,
+        effort_weight: float = 0.1,
+        smoothness_weight: float = 0.1,
+        termination_penalty: float = 100.0,
+        max_tracking_error: float = 0.05,
+        randomize_payload: bool = False,
+        payload_range: tuple[float, float] = (0.0, 5.0),
+        randomize_friction: bool = False,
+        friction_range: tuple[float, float] = (0.5, 1.5),
+        sensor_noise_std: float = 0.0,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+    ) -> None:
+        if action_mode not in ACTION_MODES:
+            raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
+        n_sub = control_dt / physics_dt
+        if not (physics_dt > 0 and control_dt > 0 and abs(n_sub - round(n_sub)) < 1e-9
+                and round(n_sub) >= 1):
+            raise ValueError(f"control_dt = {control_dt} s must be a positive multiple of "
+                             f"physics_dt = {physics_dt} s")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or one of {self.metadata['render_modes']}")
+        for name, (lo, hi) in (("payload_range", payload_range), ("friction_range", friction_range)):
+            if not lo <= hi:
+                raise ValueError(f"{name} must be (low, high) with low <= high, got {(lo, hi)}")
+        self.action_mode = action_mode
+        self.control_dt = float(control_dt)
+        self.physics_dt = float(physics_dt)
+        self.n_substeps = int(round(n_sub))
+        self.residual_scale = float(residual_scale)
+        self.tracking_weight = float(tracking_weight)
+        self.effort_weight = float(effort_weight)
+        self.smoothness_weight = float(smoothness_weight)
+        self.termination_penalty = float(termination_penalty)
+        self.max_tracking_error = float(max_tracking_error)
+        self.randomize_payload = bool(randomize_payload)
+        self.payload_range = (float(payload_range[0]), float(payload_range[1]))
+        self.randomize_friction = bool(randomize_friction)
+        self.friction_range = (float(friction_range[0]), float(friction_range[1]))
+        self.sensor_noise_std = float(sensor_noise_std)
+        self.render_mode = render_mode
+        self.width, self.height = int(width), int(height)
+
+        self.params = Parameters()
+        self.trajectory = PackagingParabola.from_params(self.params)
+        self.tau = self.trajectory.duration
+        self.u_max = self.params.u_max
+        self._ref = _reference(self.params, self.trajectory, self.control_dt)
+        self._n_steps = self._ref["l"].shape[0] - 1
+        self._l_mid = self.params.l0 + 0.5 * self.params.stroke
+        self._inv_scale = 1.0 / OBSERVATION_SCALES
+        self._E_offset = np.array([0.0, 0.0, self.params.l_E])
+
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
+        self.observation_space = spaces.Box(-_OBS_BOUND, _OBS_BOUND, shape=(len(OBSERVATION_NAMES),),
+                                            dtype=np.float32)
+
+        self.plant = None
+        self.controller = None
+        self.episode: EpisodeOptions | None = None
+        self._k = 0
+        self._prev_action = np.zeros(3)
+        self._meas = (np.zeros(3), np.zeros(3))
+        self._log: list[dict[str, Any]] = []
+        self._renderer = None
+
+    # ------------------------------------------------------------------------------------------
+    @property
+    def t(self) -> float:
+        """Time since the start of the episode, s."""
+        return self._k * self.control_dt
+
+    @property
+    def measurement(self) -> tuple[np.ndarray, np.ndarray]:
+        """The last potentiometer readings (l_meas (3,) m, dl_meas (3,) m/s)."""
+        return self._meas
+
+    def _draw_episode(self, options: dict[str, Any] | None) -> EpisodeOptions:
+        rng = self.np_random
+        m_w = (float(rng.uniform(*self.payload_range)) if self.randomize_payload
+               else self.params.m_w)
+        xi = (float(rng.uniform(*self.friction_range)) if self.randomize_friction else 1.0)
+        noise_seed = int(rng.integers(0, 2**31 - 1))
+        opts = dict(options or {})
+        spec = opts.pop("episode", None)
+        if spec is not None:
+            m_w = float(spec.payload_mass)
+            xi = float(spec.friction_scale)
+            noise = float(spec.noise_std)
+            if getattr(spec, "seed", None) is not None:
+                noise_seed = int(spec.seed)
+        else:
+            noise = self.sensor_noise_std
+        m_w = float(opts.pop("payload_mass", m_w))
+        xi = float(opts.pop("friction_scale", xi))
+        noise = float(opts.pop("noise_std", noise))
+        noise_seed = int(opts.pop("noise_seed", noise_seed))
+        if opts:
+            raise ValueError(f"unknown reset option(s) {sorted(opts)}; valid: episode, payload_mass, "
+                             "friction_scale, noise_std, noise_seed")
+        return EpisodeOptions(m_w, xi, noise, noise_seed)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        """Start a packaging move at rest; see the class docstring for ``options``.
+
+        Returns:
+            ``(observation, info)``; ``info["episode_options"]`` is the :class:`EpisodeOptions`.
+        """
+        super().reset(seed=seed)
+        self.episode = ep = self._draw_episode(options)
+        from tripod.simulation import Plant
+
+        self.plant = Plant(dt=self.physics_dt, sensor_noise_std=ep.noise_std,
+                           payload_mass=ep.payload_mass, friction_scale=ep.friction_scale,
+                           seed=ep.seed)
+        q0, v0 = self._initial_state()
+        self.plant.reset(q0, v0, seed=ep.seed)
+        if self.action_mode == "residual":
+            self.compensating_controller().reset(self.trajectory)
+        self._k = 0
+        self._prev_action = np.zeros(3)
+        self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
+        self._log = []
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), {"episode_options": ep}
+
+    def _initial_state(self) -> tuple[np.ndarray, np.ndarray]:
+        robot = self.plant.robot
+        q, v, _ = robot.state_from_point(self.trajectory.start, np.zeros(3), np.zeros(3))
+        return q, v
+
+    def _ref_index(self, k: int) -> int:
+        return min(k, self._ref["l"].shape[0] - 1)
+
+    def _observation(self) -> np.ndarray:
+        return self.observation_at(self._k, *self._meas, self._prev_action)
+
+    def observation_at(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray,
+                       prev_action: np.ndarray) -> np.ndarray:
+        """The observation (19,) float32 at control step ``k`` for given readings.
+
+        Args:
+            k: Control step (time k * control_dt, s).
+            l_meas: Measured leg lengths (3,), m.
+            dl_meas: Measured rod speeds (3,), m/s.
+            prev_action: The previous action (3,) in [-1, 1].
+        """
+        i = self._ref_index(k)
+        r = self._ref
+        raw = np.concatenate([r["l"][i] - l_meas, r["dl"][i] - dl_meas, r["l"][i] - self._l_mid,
+                              r["dl"][i], r["ddl"][i],
+                              (2.0 * min(k * self.control_dt / self.tau, 1.0) - 1.0,), prev_action])
+        obs = raw * self._inv_scale
+        np.clip(obs, -_OBS_BOUND, _OBS_BOUND, out=obs)
+        np.nan_to_num(obs, copy=False, nan=_OBS_BOUND)
+        return obs.astype(np.float32)
+
+    def compensating_controller(self):
+        """The compensating controller of the residual mode (created on first use)."""
+        if self.controller is None:
+            from tripod.controllers import CompensatingController
+
+            self.controller = CompensatingController(model_variant="reduced",
+                                                     control_dt=self.control_dt)
+            self.controller.reset(self.trajectory)
+        return self.controller
+
+    def voltages(self, action: np.ndarray) -> np.ndarray:
+        """The actuator voltages (3,), V, that ``action`` commands now (current measurement)."""
+        return self.command(action, self._k, *self._meas)[0]
+
+    def command(self, action: np.ndarray, k: int, l_meas: np.ndarray,
+                dl_meas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The voltages (3,), V, and servo targets (3,), rad, of ``action`` at control step ``k``.
+
+        In residual mode this evaluates the compensating controller on the readings ``l_meas``
+        (m) and ``dl_meas`` (m/s) and uses its servo targets, so that a zero action is exactly
+        that controller; in voltage mode the targets are :meth:`servo_targets`. The voltages
+        are clipped to +-u_max.
+        """
+        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        servo = self.servo_targets(k)
+        if self.action_mode == "voltage":
+            u = self.u_max * a
+        else:
+            cmd = self.compensating_controller()(k * self.control_dt, l_meas, dl_meas)
+            u = np.asarray(cmd.voltages, float)[:3] + self.residual_scale * a
+            if cmd.servo_targets is not None:
+                servo = np.asarray(cmd.servo_targets, float)
+        return np.clip(u, -self.u_max, self.u_max), servo
+
+    def servo_targets(self, k: int) -> np.ndarray:
+        """Servo targets (psi, alpha, beta) at control step ``k``, rad: the programmed angles
+        (psi = -gamma_pr, alpha = beta = 0) with the servo's rate lead (voltage mode)."""
+        return self._ref["servo"][self._ref_index(k)]
+
+    def step(self, action):
+        """Hold the commanded voltages for one control period.
+
+        Returns:
+            ``(observation, reward, terminated, truncated, info)``; ``truncated`` is always False
+            (the time limit is the ``TimeLimit`` wrapper's).
+        """
+        if self.plant is None:
+            raise RuntimeError("call reset() before step()")
+        a = np.clip(np.asarray(action, dtype=float).reshape(3), -1.0, 1.0)
+        reason = None
+        try:
+            u, servo = self.command(a, self._k, *self._meas)
+        except (TripodError, FloatingPointError, np.linalg.LinAlgError) as exc:
+            u, servo = np.zeros(3), self.servo_targets(self._k)
+            reason = f"controller: {type(exc).__name__}: {exc}"
+        if reason is None:
+            try:
+                for _ in range(self.n_substeps):
+                    event = self.plant.step(u, servo)
+                    if event is not None:
+                        reason = f"event: {getattr(event, 'kind', event)}"
+                        break
+            except (TripodError, FloatingPointError, np.linalg.LinAlgError) as exc:
+                reason = f"plant: {type(exc).__name__}: {exc}"
+        self._k += 1
+        q, v = self.plant.q, self.plant.v
+        if reason is None and not (np.isfinite(q).all() and np.isfinite(v).all()):
+            reason = "non-finite state"
+        err = math.inf
+        if reason is None:
+            self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
+            i = self._ref_index(self._k)
+            err = float(np.linalg.norm(self.plant.point_E() - self._ref["E"][i]))
+            if not math.isfinite(err):
+                reason = "non-finite state"
+            elif err > self.max_tracking_error:
+                reason = f"tracking error {err * 1e3:.1f} mm > {self.max_tracking_error * 1e3:.1f} mm"
+        terminated = reason is not None
+        track = -self.tracking_weight * (min(err, self.max_tracking_error) / 0.01)
+        effort = -self.effort_weight * float(np.mean((u / self.u_max) ** 2))
+        smooth = -self.smoothness_weight * float(np.mean((a - self._prev_action) ** 2))
+        term = 0.0
+        if terminated:   # the penalty plus the cost of staying at the bound until tau
+            steps_left = max(0, self._n_steps - self._k)
+            term = -(self.termination_penalty + self.tracking_weight
+                     * (self.max_tracking_error / 0.01) * steps_left)
+        reward = track + effort + smooth + term
+        self._prev_action = a
+        info = {"reward_tracking": track, "reward_effort": effort, "reward_smoothness": smooth,
+                "reward_termination": term, "tracking_error": err, "voltages": u,
+                "t": self.t, "termination": reason}
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), float(reward), terminated, False, info
+
+    # --- rendering ----------------------------------------------------------------------------
+    def render(self):
+        """A frame of the 3-D view (``rgb_array``: (height, width, 3) uint8) or a window update."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
+            return None
+        if self._renderer is None:
+            self._renderer = _Renderer(self.params, self._ref["M"], self.width, self.height,
+                                       human=self.render_mode == "human")
+        q = None if self.plant is None else self.plant.q
+        robot = None if self.plant is None else self.plant.robot
+        frame = self._renderer.draw(robot, q, self.t)
+        return frame if self.render_mode == "rgb_array" else None
+
+    def close(self) -> None:
+        """Close the render window, if any."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+
+def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[str, np.ndarray]:
+    """Programmed quantities at the control instants k dt, k = 0..round(tau / dt) (each (N, .)),
+    from ``tripod.simulation.reference_samples`` (the samples ``run_episode`` uses)."""
+    from tripod.robot import Tripod
+    from tripod.simulation import ServoModel, reference_samples
+
+    n = int(round(traj.duration / dt)) + 1
+    t = np.minimum(np.arange(n) * dt, traj.duration)
+    t[-1] = traj.duration
+    ref = reference_samples(params, traj, t)
+    # servo targets with the rate lead, as the compensating controller's (no torque feed-forward)
+    servo = ServoModel.for_robot(Tripod("full", params=params)).target_for(ref.gripper, ref.dgripper)
+    return {"t": t, "M": ref.p, "E": ref.p_E, "l": ref.l, "dl": ref.dl, "ddl": ref.ddl,
+            "servo": servo}
+
+
+class _Renderer:
+    """Matplotlib (Agg) 3-D view of the legs, M, the gripper and the path, fixed frame size."""
+
+    def __init__(self, params: Parameters, path: np.ndarray, width: int, height: int, human: bool):
+        if not human:
+            from matplotlib.backends.backend_agg import FigureCanvasAgg
+            from matplotlib.figure import Figure
+
+            self.fig = Figure(figsize=(width / 100, height / 100), dpi=100)
+            FigureCanvasAgg(self.fig)
+            self.plt = None
+        else:
+            import matplotlib.pyplot as plt
+
+            self.plt = plt
+            plt.ion()
+            self.fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
+        self.width, self.height = width, height
+        self.params = params
+        ax = self.fig.add_subplot(111, projection="3d")
+        self.ax = ax
+        base = np.array(params.base_points)
+        tri = np.vstack([base, base[:1]])
+        ax.plot(tri[:, 0], tri[:, 1], tri[:, 2], color="0.3", lw=2)
+        ax.plot(path[:, 0], path[:, 1], path[:, 2], "--", color="tab:green", lw=1, label="path of M")
+        self.housings = [ax.plot([], [], [], color="tab:blue", lw=5)[0] for _ in range(3)]
+        self.rods = [ax.plot([], [], [], color="tab:orange", lw=2.5)[0] for _ in range(3)]
+        self.gripper = ax.plot([], [], [], color="k", lw=3)[0]
+        self.node = ax.plot([], [], [], "o", color="tab:red", ms=6, label="M")[0]
+        self.tip = ax.plot([], [], [], "s", color="tab:purple", ms=4, label="E")[0]
+        ax.set_xlim(-0.4, 0.4)
+        ax.set_ylim(-0.3, 0.5)
+        ax.set_zlim(1.3, -0.05)           # z points down
+        ax.set_xlabel("x, m")
+        ax.set_ylabel("y, m")
+        ax.set_zlabel("z, m (down)")
+        ax.view_init(elev=15, azim=-60)
+        ax.legend(loc="upper right", fontsize=7)
+        self.title = ax.set_title("")
+
+    def draw(self, robot, q, t: float) -> np.ndarray:
+        p = self.params
+        if robot is not None and q is not None and np.isfinite(q).all():
+            M = robot.point_M(q)
+            E = robot.point_E(q)
+            for i, b in enumerate(np.array(p.base_points)):
+                u = M - b
+                u = u / max(np.linalg.norm(u), 1e-9)
+                h = b + p.l0 * u
+                self.housings[i].set_data_3d([b[0], h[0]], [b[1], h[1]], [b[2], h[2]])
+                r0 = M - p.l0 * u
+                self.rods[i].set_data_3d([r0[0], M[0]], [r0[1], M[1]], [r0[2], M[2]])
+            self.gripper.set_data_3d([M[0], E[0]], [M[1], E[1]], [M[2], E[2]])
+            self.node.set_data_3d([M[0]], [M[1]], [M[2]])
+            self.tip.set_data_3d([E[0]], [E[1]], [E[2]])
+        self.title.set_text(f"t = {t:.2f} s")
+        self.fig.canvas.draw()
+        if self.plt is not None:
+            self.plt.pause(1e-3)
+        buf = np.asarray(self.fig.canvas.buffer_rgba())
+        frame = np.ascontiguousarray(buf[:, :, :3])
+        if frame.shape[:2] != (self.height, self.width):   # HiDPI backends: crop/pad to size
+            out = np.full((self.height, self.width, 3), 255, np.uint8)
+            h, w = min(self.height, frame.shape[0]), min(self.width, frame.shape[1])
+            out[:h, :w] = frame[:h, :w]
+            frame = out
+        return frame
+
+    def close(self) -> None:
+        if self.plt is not None:
+            self.plt.close(self.fig)
