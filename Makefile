@@ -1,7 +1,8 @@
 # tripod: developer entry points.  `make demo` and `make test` create .venv when it is missing.
 #
 #   make demo          forces along the packaging move, the figures, the controller comparison
-#   make test          ruff, then the whole pytest suite
+#   make test          ruff, the whole pytest suite, then the quick tracking benchmark with its
+#                      regression guard (benchmarks/tracking.py --quick --guard)
 #   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
 #   make distclean     clean, and remove .venv
