@@ -1,14 +1,12 @@
 """The packaging env: registration, checkers, documented defaults, determinism, soak, rendering.
 
-The long soak (10^5 random steps) is opt-in: ``TRIPOD_SOAK=1 .venv/bin/python -m pytest
-tests/test_envs.py -k soak_long``; CI runs the short soak (see docs/rl.md for the measured run).
+The random-action soak runs 10^5 steps (about 200 s on one core of the development machine).
 """
 
 from __future__ import annotations
 
 import ast
 import inspect
-import os
 import re
 import warnings
 
@@ -35,6 +33,7 @@ def _rollout(env, n, seed, options=None, action_seed=None):
 
 
 def test_registered_with_time_limit():
+    """The id is registered on `import envs` with max_episode_steps = 320 = tau / control_dt."""
     spec = gym.spec("tripod/Packaging-v0")
     assert spec.max_episode_steps == envs.DEFAULT_MAX_EPISODE_STEPS == 320
     env = gym.make("tripod/Packaging-v0")
@@ -45,6 +44,8 @@ def test_registered_with_time_limit():
 
 
 def test_documented_defaults_match_signature():
+    """The docstring's argument table lists exactly the constructor's defaults, and the v5-style
+    sections are all there."""
     doc = PackagingEnv.__doc__
     section = doc.split("## Arguments", 1)[1].split("## Version History", 1)[0]
     rows = re.findall(r"^\s*\|\s*`(\w+)`\s*\|(?:\\\||[^|])*\|\s*`([^`]*)`\s*\|", section, flags=re.M)
@@ -60,6 +61,7 @@ def test_documented_defaults_match_signature():
 
 @pytest.mark.parametrize("mode", ["residual", "voltage"])
 def test_gymnasium_check_env(mode):
+    """gymnasium's env checker (render check included) passes with no warning, in both modes."""
     from gymnasium.utils.env_checker import check_env
 
     env = gym.make("tripod/Packaging-v0", action_mode=mode, render_mode="rgb_array", width=160,
@@ -71,6 +73,7 @@ def test_gymnasium_check_env(mode):
 
 
 def test_sb3_check_env():
+    """stable-baselines3's env checker passes with no warning."""
     from stable_baselines3.common.env_checker import check_env
 
     env = PackagingEnv(action_mode="residual", randomize_payload=True, sensor_noise_std=1e-4)
@@ -80,6 +83,7 @@ def test_sb3_check_env():
 
 
 def test_determinism_under_seed():
+    """The same seed gives the same observations and rewards; another seed differs."""
     kw = dict(action_mode="residual", randomize_payload=True, randomize_friction=True,
               sensor_noise_std=1e-4)
     a, ra = _rollout(PackagingEnv(**kw), 30, seed=123)
@@ -91,6 +95,8 @@ def test_determinism_under_seed():
 
 
 def test_domain_randomisation_draws_from_np_random():
+    """Payload and friction draws lie in the SPEC 6 ranges, follow the reset seed, and are the
+    nominal values when randomisation is off."""
     env = PackagingEnv(randomize_payload=True, randomize_friction=True)
     draws = []
     for s in range(6):
@@ -108,6 +114,8 @@ def test_domain_randomisation_draws_from_np_random():
 
 
 def test_reset_options_replay_benchmark_episode():
+    """reset(options={'episode': spec}) fixes the episode whatever the env seed; unknown options
+    are refused."""
     from tripod.benchmarking import episodes
 
     spec = episodes("all", 2, 0)[1]          # payload, friction and noise (its own noise seed)
@@ -124,6 +132,8 @@ def test_reset_options_replay_benchmark_episode():
 
 
 def test_reward_terms_and_termination():
+    """The reward is the sum of its info terms; 0 V lets the tripod sag until the tracking bound
+    terminates the episode with the stated penalty."""
     env = PackagingEnv(action_mode="voltage")
     env.reset(seed=0)
     total = 0
@@ -144,6 +154,8 @@ def test_reward_terms_and_termination():
 
 
 def test_compensating_residual_tracks_nominal():
+    """With zero residual the compensating controller runs the whole move within 10 mm and the
+    episode ends by truncation only."""
     env = gym.make("tripod/Packaging-v0", action_mode="residual")
     env.reset(seed=0)
     errs, n = [], 0
@@ -159,6 +171,8 @@ def test_compensating_residual_tracks_nominal():
 
 
 def test_invalid_arguments():
+    """A bad action mode, a control period that is not a multiple of the physics step, or a bad
+    render mode is refused naming it."""
     with pytest.raises(ValueError, match="action_mode"):
         PackagingEnv(action_mode="torque")
     with pytest.raises(ValueError, match="multiple"):
@@ -169,6 +183,7 @@ def test_invalid_arguments():
 
 @pytest.mark.parametrize("size", [(160, 120), (320, 240)])
 def test_render_rgb_array_fixed_size(size):
+    """rgb_array frames have the requested fixed size, uint8, and are not blank."""
     w, h = size
     env = PackagingEnv(render_mode="rgb_array", width=w, height=h)
     env.reset(seed=0)
@@ -204,17 +219,14 @@ def _soak(n_steps: int, seed: int = 0) -> dict:
     return stats
 
 
-def test_random_action_soak_short():
-    stats = _soak(2000)
+def test_random_action_soak():
+    """10^5 random-action steps (both action modes, randomisation and noise on) raise no
+    exception, give no NaN (the env would raise or terminate) and keep the loop residual below
+    1e-6 m (measured 1.6e-9 m; the plant stops at 1e-3 m). About 200 s on one core."""
+    stats = _soak(100_000)
+    assert stats["steps"] == 100_000
     assert stats["max_violation"] < 1e-6
     assert stats["episodes"] >= 2
-
-
-@pytest.mark.skipif(os.environ.get("TRIPOD_SOAK") != "1", reason="long soak: set TRIPOD_SOAK=1")
-def test_random_action_soak_long():
-    stats = _soak(100_000)
-    print(stats)
-    assert stats["max_violation"] < 1e-6
 
 
 def test_env_replays_benchmark_episode_exactly():
