@@ -14,7 +14,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from tripod.exceptions import TripodError
+from tripod.exceptions import NonFiniteInputError, TripodError
 from tripod.parameters import Parameters
 from tripod.trajectories import PackagingParabola
 
@@ -46,6 +46,8 @@ OBSERVATION_NAMES = (
 OBSERVATION_SCALES = np.array(
     [0.005] * 3 + [0.02] * 3 + [0.175] * 3 + [0.16] * 3 + [0.5] * 3 + [1.0] + [1.0] * 3)
 _OBS_BOUND = 10.0
+# Tolerance on the action bounds for float32 rounding of an action at +-1.
+_ACTION_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -95,9 +97,11 @@ class PackagingEnv(gym.Env):
     reduced model, nominal 2 kg payload, built for the env's `control_dt`) evaluated at the same
     instant on the same readings; a zero residual action is exactly that controller (the env
     reproduces `tripod.benchmarking.run_spec` with it, tested). The sum is clipped to +-u_max =
-    24 V. The gripper is always held by its servo loop at psi = -gamma, alpha = beta = 0 (servo
-    targets: the compensating controller's in residual mode, the programmed angles with the
-    servo's rate lead in voltage mode).
+    24 V (the drivers' supply, as the plant does). An action with NaN or an entry outside [-1, 1]
+    is refused (`NonFiniteInputError`, `ValueError`), never clamped. The gripper is always held
+    by its servo loop at psi = -gamma, alpha = beta = 0 (servo targets: the compensating
+    controller's in residual mode, the programmed angles with the servo's rate lead in voltage
+    mode).
 
     ## Observation Space
     The observation is a `Box(-10, 10, (19,), float32)`; each entry is a physical quantity divided
@@ -239,7 +243,6 @@ class PackagingEnv(gym.Env):
         self._n_steps = self._ref["l"].shape[0] - 1
         self._l_mid = self.params.l0 + 0.5 * self.params.stroke
         self._inv_scale = 1.0 / OBSERVATION_SCALES
-        self._E_offset = np.array([0.0, 0.0, self.params.l_E])
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         self.observation_space = spaces.Box(-_OBS_BOUND, _OBS_BOUND, shape=(len(OBSERVATION_NAMES),),
@@ -251,7 +254,6 @@ class PackagingEnv(gym.Env):
         self._k = 0
         self._prev_action = np.zeros(3)
         self._meas = (np.zeros(3), np.zeros(3))
-        self._log: list[dict[str, Any]] = []
         self._renderer = None
 
     # ------------------------------------------------------------------------------------------
@@ -310,7 +312,6 @@ class PackagingEnv(gym.Env):
         self._k = 0
         self._prev_action = np.zeros(3)
         self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
-        self._log = []
         if self.render_mode == "human":
             self.render()
         return self._observation(), {"episode_options": ep}
@@ -360,6 +361,18 @@ class PackagingEnv(gym.Env):
         """The actuator voltages (3,), V, that ``action`` commands now (current measurement)."""
         return self.command(action, self._k, *self._meas)[0]
 
+    @staticmethod
+    def _check_action(action) -> np.ndarray:
+        """``action`` as a float (3,) array in [-1, 1]; NaN or out of range is refused."""
+        a = np.asarray(action, dtype=float).reshape(-1)
+        if a.shape != (3,):
+            raise ValueError(f"action must have 3 entries, got shape {np.shape(action)}")
+        if not np.isfinite(a).all():
+            raise NonFiniteInputError(f"action contains NaN or infinity: {a.tolist()}")
+        if np.abs(a).max() > 1.0 + _ACTION_TOL:
+            raise ValueError(f"action {a.tolist()} is outside the action space [-1, 1]")
+        return a
+
     def command(self, action: np.ndarray, k: int, l_meas: np.ndarray,
                 dl_meas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The voltages (3,), V, and servo targets (3,), rad, of ``action`` at control step ``k``.
@@ -369,7 +382,7 @@ class PackagingEnv(gym.Env):
         that controller; in voltage mode the targets are :meth:`servo_targets`. The voltages
         are clipped to +-u_max.
         """
-        a = np.clip(np.asarray(action, dtype=float), -1.0, 1.0)
+        a = self._check_action(action)
         servo = self.servo_targets(k)
         if self.action_mode == "voltage":
             u = self.u_max * a
@@ -394,7 +407,7 @@ class PackagingEnv(gym.Env):
         """
         if self.plant is None:
             raise RuntimeError("call reset() before step()")
-        a = np.clip(np.asarray(action, dtype=float).reshape(3), -1.0, 1.0)
+        a = self._check_action(action)
         reason = None
         try:
             u, servo = self.command(a, self._k, *self._meas)
@@ -403,10 +416,10 @@ class PackagingEnv(gym.Env):
             reason = f"controller: {type(exc).__name__}: {exc}"
         if reason is None:
             try:
-                for _ in range(self.n_substeps):
-                    event = self.plant.step(u, servo)
+                for j in range(self.n_substeps):
+                    event = self.plant.step(u, servo if j == 0 else None)  # targets held
                     if event is not None:
-                        reason = f"event: {getattr(event, 'kind', event)}"
+                        reason = f"event: {event.kind}"
                         break
             except (TripodError, FloatingPointError, np.linalg.LinAlgError) as exc:
                 reason = f"plant: {type(exc).__name__}: {exc}"

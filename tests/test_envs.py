@@ -245,3 +245,16 @@ def test_env_replays_benchmark_episode_exactly():
         errs.append(info["tracking_error"])
         assert not term
     np.testing.assert_allclose(errs, log.error_E[1:], rtol=0, atol=1e-12)
+
+
+def test_bad_actions_are_refused():
+    """A NaN action or one outside [-1, 1] raises (naming the action), it is not clamped."""
+    from tripod.exceptions import NonFiniteInputError
+
+    env = PackagingEnv()
+    env.reset(seed=0)
+    with pytest.raises(NonFiniteInputError, match="action"):
+        env.step(np.array([np.nan, 0.0, 0.0], np.float32))
+    with pytest.raises(ValueError, match=r"outside the action space \[-1, 1\]"):
+        env.step(np.array([1.5, 0.0, 0.0], np.float32))
+    env.step(np.array([1.0, -1.0, 0.0], np.float32))  # the bounds themselves are valid

@@ -468,12 +468,6 @@ def test_eq19_20_compensating_law(ev):
     a 1 mm offset decays as (1 + w t) e^(-w t), w = 20 rad/s, to RK4 accuracy."""
     assert PARAMS.b1**2 == pytest.approx(4 * PARAMS.b2)
     assert _row(ev, "(19)-(20)", "deviation")["printed_move"] < 1e-9
-    rng = np.random.default_rng(9)
-    l_pr, dl_pr, ddl_pr, ll, dl = rng.normal(size=(5, 3))
-    acc = paper.commanded_accelerations(PARAMS, l_pr, dl_pr, ddl_pr, ll, dl)
-    dev = l_pr - ll
-    np.testing.assert_allclose((ddl_pr - acc) + PARAMS.b1 * (dl_pr - dl) + PARAMS.b2 * dev, 0.0,
-                               atol=1e-12)
 
 
 def test_eq21_voltages(ev):

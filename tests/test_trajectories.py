@@ -767,9 +767,14 @@ def test_packaging_peak_feed_forward_voltage_is_about_22_v():
     rep = check_feasibility(FULL, PackagingParabola.from_params(), samples=200)
     assert abs(rep.voltage.peak - 22.0) <= 0.5
     assert rep.voltage.peak < FULL.params.u_max and rep.voltage.ok
-    prm = FULL.params
-    np.testing.assert_allclose(rep.voltages, (rep.forces + prm.s * rep.length_rates) / prm.r,
-                               rtol=1e-14)
+    # against the paper route's (21) on the forces of an independent inverse-dynamics call
+    from tripod.paper import voltages
+
+    k = int(np.argmax(np.abs(rep.voltages).max(axis=1)))
+    s = PackagingParabola.from_params().sample(float(rep.times[k]))
+    q, v, a = FULL.state_from_point(s.p, s.dp, s.ddp)
+    u = voltages(FULL.params, FULL.inverse_dynamics(q, v, a).F, FULL.length_rates(q, v))
+    np.testing.assert_allclose(rep.voltages[k], u, rtol=1e-12)
     assert rep.voltage.peak == pytest.approx(np.abs(rep.voltages).max(), rel=1e-15)
     k = int(np.argmin(np.abs(rep.times - rep.voltage.time)))
     assert abs(rep.voltages[k, rep.voltage.index - 1]) == rep.voltage.peak
@@ -801,7 +806,9 @@ def test_reduced_model_report_has_no_servo_torque():
     assert red.variant == "reduced" and red.servo_torque.peak is None and red.servo_torque.ok
     assert red.servo_torques is None
     assert red.rod_speed.peak == pytest.approx(full.rod_speed.peak, rel=1e-12)
-    assert red.voltage.peak == pytest.approx(full.voltage.peak, abs=0.05)  # gripper barely loaded
+    # the models' forces differ by at most 0.08 N on this move (the gripper's pendulum reaction),
+    # i.e. 0.08 N / r = 4e-3 V of voltage (measured 2e-3 V)
+    assert red.voltage.peak == pytest.approx(full.voltage.peak, abs=0.005)
     assert "n/a" in str(red)
 
 

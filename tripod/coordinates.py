@@ -60,7 +60,7 @@ class CoordinateMap:
 
     def to_paper(self, x) -> np.ndarray:
         """A ``q``-, ``v``- or ``a``-sized vector in the paper's order (16,); missing coordinates
-        are 0 (use :meth:`to_paper_configuration` for the reduced model's implied angles)."""
+        are 0 (use :meth:`to_paper_state` for the reduced model's implied angles)."""
         x = np.asarray(x, dtype=float)
         out = np.zeros(16)
         out[self.present] = x[self.index[self.present]]

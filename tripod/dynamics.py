@@ -9,10 +9,13 @@ Equations (SI; q, v, a in the model's order):
 m) and, for each azimuth coupling, q_joint - atan2(p.(a x r), p.r) (1 row, rad). ``u`` are the
 actuator efforts (N on the rods, N m on the servos) on the actuated coordinates ``S``.
 
-* Forward dynamics: Pinocchio's KKT solver ``pin.forwardDynamics(model, data, q, v, tau, J,
-  gamma)`` (C++), which handles the custom coupling row; for models with loops only
-  :meth:`ConstrainedDynamics.forward_pinocchio` uses ``pin.constraintDynamics`` on the same
-  constraints, and the two are cross-checked in the tests.
+* Forward dynamics, KKT route (:meth:`ConstrainedDynamics.forward`): Pinocchio's KKT solver
+  ``pin.forwardDynamics(model, data, q, v, tau, J, gamma)`` (C++) on our J and gamma, which
+  carries the custom coupling row; for models with loops only,
+  :meth:`ConstrainedDynamics.forward_pinocchio` calls ``pin.constraintDynamics`` on the same
+  constraints. :meth:`tripod.Tripod.forward_dynamics` uses ``pin.constraintDynamics`` by default
+  (for the full tripod on the polar tree of :mod:`tripod.polar`) and this KKT route with
+  Baumgarte gains; the tests check the routes against each other.
 * Inverse dynamics: Pinocchio has none for closed chains; with ``tau_id = rnea(q, v, a) + D v`` the
   square linear system ``[S^T  J^T] [u; lambda] = tau_id`` gives the efforts and the multipliers
   (``nu + nc = nv`` for the tripod: 6 + 10 = 16 full, 3 + 9 = 12 reduced).
@@ -71,7 +74,9 @@ class ConstraintRowSpec:
 
 @dataclass(frozen=True)
 class ForwardDynamicsResult:
-    """Result of :meth:`ConstrainedDynamics.forward`.
+    """Result of :meth:`ConstrainedDynamics.forward` and :meth:`tripod.Tripod.forward_dynamics`
+    (in the latter, on the ``pin.constraintDynamics`` route, f10's multiplier is the generalized
+    force on gamma, J^T lambda = rnea(q, v, a) - tau, since no loop row involves gamma).
 
     Attributes:
         a: Accelerations (nv,), m/s^2 or rad/s^2.

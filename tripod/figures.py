@@ -100,6 +100,17 @@ def _plot_legs(ax, data: dict[str, dict[str, Any]], key: str, symbol: str) -> No
     ax.legend(fontsize=7, ncol=3)
 
 
+def _pinocchio_angles(params: Parameters, t: np.ndarray) -> np.ndarray:
+    """delta_1..3, phi_1..3 (N, 6), rad, of the Pinocchio model's inverse kinematics along the
+    move (independent of the paper's programmed-angle formulas)."""
+    from .robot import Tripod
+    from .trajectories import PackagingParabola
+
+    robot = Tripod("reduced", params=params)
+    P = PackagingParabola.from_params(params).sample_many(t)[0]
+    return np.array([robot.to_paper(robot.inverse_kinematics(p))[0:6] for p in P])
+
+
 def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[Path]:
     """Write the figures as PNG into ``out_dir`` (created if missing).
 
@@ -184,7 +195,7 @@ def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[
                                       for li in red["paper"]["l"]]),
            "paper": np.array([paper.programmed_angles(params, li, printed=False)
                               for li in red["paper"]["l"]]),
-           "pinocchio": red["paper"]["q"][:, 0:6]}
+           "pinocchio": _pinocchio_angles(params, t)}
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     for j, (ax, name) in enumerate(zip(axes, ("delta", "phi"), strict=True)):
         for route, a in ang.items():

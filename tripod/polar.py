@@ -73,16 +73,8 @@ class PolarForwardDynamics:
         self._x, self._z, self._gamma = (iq(full, "node_x"), iq(full, "node_z"),
                                          iq(full, "node_gamma"))
         self._theta, self._rho = iq(model, "node_theta"), iq(model, "node_rho")
-        self.cms = pin.StdVec_RigidConstraintModel()
-        for lp in chain.loops:
-            f1 = model.frames[model.getFrameId(f"{lp.name}__predecessor")]
-            f2 = model.frames[model.getFrameId(f"{lp.name}__successor")]
-            self.cms.append(pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,
-                                                     f1.parentJoint, f1.placement,
-                                                     f2.parentJoint, f2.placement, _LWA))
-        self.cds = pin.StdVec_RigidConstraintData()
-        for cm in self.cms:
-            self.cds.append(cm.createData())
+        self.cms = chain.constraint_models(_LWA)
+        self.cds = chain.constraint_datas(self.cms)
         pin.initConstraintDynamics(model, self.data, self.cms, self.cds)
         self.prox = pin.ProximalSettings(1e-14, 1e-12, 10)
         self.baumgarte = None

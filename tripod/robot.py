@@ -109,7 +109,7 @@ class Tripod:
         self.data = self.dynamics.data
         self._energy_data = model.createData()
         self.frame_E = model.getFrameId("E")
-        self._polar = PolarForwardDynamics(self) if variant == "full" else None
+        self._polar_fd: PolarForwardDynamics | None = None
 
     def _reduce(self, model: pin.Model) -> pin.Model:
         """Lock gamma, psi, alpha, beta at 0 (gripper at the world orientation) and replace the
@@ -309,16 +309,27 @@ class Tripod:
         if baumgarte is not None:
             return dyn.forward(q, v, u, baumgarte=baumgarte)
         tau = dyn.S.T @ u - dyn.friction * v
-        if self._polar is None:
+        if self.variant == "reduced":
             a = dyn.forward_pinocchio(q, v, u)
             lam = dyn.loop_forces
         else:
-            a = self._polar.forward(q, v, u)
-            lam = self._polar.loop_forces
+            polar = self.polar_dynamics
+            a = polar.forward(q, v, u)
+            lam = polar.loop_forces
         generalized = pin.rnea(self.model, self.data, q, v, a) - tau  # = J^T lambda
-        if self._polar is not None:
+        if self.variant == "full":
             lam = np.append(lam, generalized[self._iq["gamma"]])
         return ForwardDynamicsResult(a, lam, generalized)
+
+    @property
+    def polar_dynamics(self) -> PolarForwardDynamics:
+        """The full model's forward dynamics on the polar node tree (built on first use, no
+        stabilisation; see :mod:`tripod.polar`)."""
+        if self.variant != "full":
+            raise ParameterError("the polar node tree is the full model's (variant='full')")
+        if self._polar_fd is None:
+            self._polar_fd = PolarForwardDynamics(self)
+        return self._polar_fd
 
     def inverse_dynamics(self, q, v, a) -> TripodInverseDynamics:
         """Actuator forces, servo torques and constraint forces for a consistent motion.

@@ -553,10 +553,10 @@ class Plant:
 
         The full plant integrates the polar node tree (:class:`tripod.polar.PolarForwardDynamics`:
         ``pin.constraintDynamics`` in C++, f10 by construction, Pinocchio's Baumgarte corrector on
-        the loops and the same gains on the gamma row), equal to the KKT route of
-        :meth:`tripod.Tripod.forward_dynamics` to round-off on the constraint manifold and about
-        4x cheaper. A reduced plant uses the KKT route with the closed-form residual
-        (:meth:`_phi`) in its Baumgarte term.
+        the loops and the same gains on the gamma row), equal to
+        the KKT route (:meth:`tripod.dynamics.ConstrainedDynamics.forward`) to round-off on the
+        constraint manifold and 2.5-4x cheaper (``benchmarks/dynamics_speed.py``). A reduced plant
+        uses the KKT route with the closed-form residual (:meth:`_phi`) in its Baumgarte term.
         """
         if self._polar is not None:
             return self._polar.forward(q, v, efforts)
