@@ -36,6 +36,7 @@ __all__ = [
     "singularity_measure",
     "check_lengths",
     "check_point",
+    "check_gripper_angles",
     "inverse_kinematics_point",
     "forward_kinematics_lengths",
     "leg_state",
@@ -163,6 +164,27 @@ def check_point(params: Parameters, p, *, singular_threshold: float = SINGULARIT
                       f"of dl/dp {measure:.3e} < {NEAR_SINGULARITY_THRESHOLD:.0e}",
                       NearSingularWarning, stacklevel=3)
     return p
+
+
+def check_gripper_angles(params: Parameters, angles, context: str = "") -> None:
+    """Validate the gripper angles (psi, alpha, beta), rad, against the servo range.
+
+    Args:
+        context: Appended to the message in parentheses (for example the time of a sample).
+
+    Raises:
+        JointLimitError: an angle is outside [-servo_range/2, servo_range/2]; names the angle and
+            the margin.
+    """
+    half = params.servo_range / 2
+    for name, ang in zip(("psi", "alpha", "beta"), angles, strict=True):
+        if abs(ang) > half:
+            where = f" ({context})" if context else ""
+            raise JointLimitError(
+                f"gripper angle {name} = {math.degrees(ang):.3f} deg is outside the servo range "
+                f"[-{math.degrees(half):.1f}, {math.degrees(half):.1f}] deg by "
+                f"{math.degrees(abs(ang) - half):.3f} deg{where}", leg=None,
+                margin=float(abs(ang) - half))
 
 
 def inverse_kinematics_point(params: Parameters, p, *, check: bool = True):

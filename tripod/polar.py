@@ -62,8 +62,7 @@ class PolarForwardDynamics:
         self.robot = robot
         chain = load_urdf(generate_urdf(robot.params, node_chain="polar"), from_string=True,
                           gravity=(0.0, 0.0, robot.params.g))
-        model = chain.model
-        model.gravity.linear = np.array([0.0, 0.0, robot.params.g])
+        model = chain.model  # gravity (0, 0, +g) set by load_urdf
         self.model = model
         self.data = model.createData()
         full = robot.model

@@ -85,8 +85,7 @@ class Tripod:
         model = self.chain.model
         if variant == "reduced":
             model = self._reduce(model)
-        model.gravity.linear = np.array([0.0, 0.0, p.g])
-        self.model = model
+        self.model = model  # gravity (0, 0, +g) set by load_urdf, kept by buildReducedModel
         self.coords = CoordinateMap(model)
         self._iq = {name: int(self.coords.index[k]) for k, name in enumerate(PAPER_COORDINATES)}
         fid = model.getFrameId
@@ -212,20 +211,8 @@ class Tripod:
             if ddgripper is not None:
                 x[2, 10:13] = kin.as_finite_vector(ddgripper, "ddgripper", 3)
             if check and self.variant == "full":
-                self._check_servo_range(x[0, 10:13])
+                kin.check_gripper_angles(self.params, x[0, 10:13])
         return tuple(self.coords.from_paper(row) for row in x)
-
-    def _check_servo_range(self, angles: np.ndarray) -> None:
-        from .exceptions import JointLimitError
-
-        half = self.params.servo_range / 2
-        for name, ang in zip(("psi", "alpha", "beta"), angles, strict=True):
-            if abs(ang) > half:
-                raise JointLimitError(
-                    f"gripper angle {name} = {np.degrees(ang):.3f} deg is outside the servo range "
-                    f"[-{np.degrees(half):.1f}, {np.degrees(half):.1f}] deg by "
-                    f"{np.degrees(abs(ang) - half):.3f} deg", leg=None,
-                    margin=float(abs(ang) - half))
 
     def lengths(self, q) -> np.ndarray:
         """Leg lengths l_1..3 (3,), m."""

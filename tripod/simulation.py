@@ -368,18 +368,11 @@ def check_trajectory(params: Parameters, trajectory: Trajectory, ref: ReferenceS
         except WorkspaceError as exc:
             raise type(exc)(f"{exc} ({ctx})", leg=exc.leg, margin=exc.margin) from exc
         raise WorkspaceError(f"the programmed motion leaves the workspace ({ctx})")
-    half = params.servo_range / 2
-    over = np.abs(ref.gripper) > half
+    over = np.abs(ref.gripper) > params.servo_range / 2
     if np.any(over):
-        k, j = (int(i) for i in np.argwhere(over)[0])
-        name = ("psi", "alpha", "beta")[j]
-        ang = float(ref.gripper[k, j])
-        ctx = where.format(t=ref.t[k], p=np.array2string(p[k], precision=4))
-        raise JointLimitError(
-            f"gripper angle {name} = {math.degrees(ang):.3f} deg is outside the servo range "
-            f"[-{math.degrees(half):.1f}, {math.degrees(half):.1f}] deg by "
-            f"{math.degrees(abs(ang) - half):.3f} deg ({ctx})", leg=None,
-            margin=abs(ang) - half)
+        k = int(np.argwhere(over)[0][0])
+        kin.check_gripper_angles(params, ref.gripper[k],
+                                 where.format(t=ref.t[k], p=np.array2string(p[k], precision=4)))
 
 
 # ------------------------------------------------------------------------------------------------
