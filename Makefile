@@ -1,8 +1,9 @@
 # tripod: developer entry points.  `make demo` and `make test` create .venv when it is missing.
 #
 #   make demo          forces along the packaging move, the figures, the controller comparison
-#   make test          ruff, the whole pytest suite, then the quick tracking benchmark with its
-#                      regression guard (benchmarks/tracking.py --quick --guard)
+#   make test          ruff and lint-imports (the layering), the whole pytest suite, then the
+#                      quick tracking benchmark with its regression guard
+#                      (benchmarks/tracking.py --quick --guard)
 #   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
 #   make distclean     clean, and remove .venv
@@ -37,8 +38,9 @@ demo-forces: $(STAMP)
 demo-figures: $(STAMP)
 	$(BIN)/tripod figures --out $(FIGURES_DIR)
 
-# The comparison of controllers (SPEC sections 5 and 6): each controller on the packaging move
-# (nominal full plant, 1 kHz), tracking error / forces / voltages against time (docs/tracking.md).
+# The comparison of controllers (docs/conventions.md sections 5 and 6): each controller on the
+# packaging move (nominal full plant, 1 kHz), tracking error / forces / voltages against time
+# (docs/tracking.md).
 demo-control: $(STAMP)
 	$(BIN)/tripod control --out $(FIGURES_DIR)
 
@@ -47,6 +49,7 @@ test: lint pytest
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
+	$(BIN)/lint-imports
 
 pytest: $(STAMP)
 	$(BIN)/python -m pytest -q

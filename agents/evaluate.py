@@ -1,8 +1,8 @@
-"""Score learned policies and the classical controllers on the SPEC section 6 episodes.
+"""Score learned policies and the classical controllers on the episodes of `docs/conventions.md` section 6.
 
 One row per controller and condition, with the keys of ``tripod.benchmarking.ROW_KEYS`` (means
 over the episodes) plus ``<key>_std`` spreads; every row comes from
-:func:`agents.policies.score_policy`, i.e. from ``tripod.simulation.run_episode`` and
+:func:`agents.policies.score_policy`, i.e. from ``tripod.sim.run_episode`` and
 ``tripod.benchmarking.score``, the code of ``benchmarks/tracking.py``.
 
 Example:
@@ -19,6 +19,9 @@ import time
 from pathlib import Path
 from typing import Any
 
+from agents.policies import LearnedPolicy, baseline_policies, score_policy
+from tripod.benchmarking import CONDITIONS
+
 __all__ = ["build_parser", "evaluate", "format_markdown", "main"]
 
 
@@ -27,7 +30,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m agents.evaluate", description=__doc__.split("\n")[0])
     p.add_argument("runs", nargs="*", type=Path, help="run folders of agents.train")
     p.add_argument("--conditions", nargs="*", default=None,
-                   help="SPEC 6 conditions (default: all of tripod.benchmarking.CONDITIONS)")
+                   help="conditions of docs/conventions.md section 6 "
+                        "(default: all of tripod.benchmarking.CONDITIONS)")
     p.add_argument("--episodes", type=int, default=20, help="episodes per condition")
     p.add_argument("--seed", type=int, default=0, help="seed of tripod.benchmarking.episodes")
     p.add_argument("--baselines", action="store_true",
@@ -47,17 +51,13 @@ def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: in
 
     Args:
         runs: Run folders of :mod:`agents.train`.
-        conditions: SPEC 6 conditions (``None``: all).
+        conditions: Conditions of `docs/conventions.md` section 6 (``None``: all).
         episodes: Episodes per condition.
         seed: Seed of the episode specs.
         baselines: Add the classical controllers.
         baseline_dts: Their control periods, s.
         progress: Print one line per row to stderr.
     """
-    from tripod.benchmarking import CONDITIONS
-
-    from .policies import LearnedPolicy, baseline_policies, score_policy
-
     policies = [LearnedPolicy(r) for r in runs]
     if baselines:
         policies += baseline_policies(baseline_dts)

@@ -1,10 +1,10 @@
 """Controllers and learned policies behind one interface, scored by one function.
 
 Every entry of the benchmark table is a :class:`Policy`: something that makes a fresh
-``tripod.simulation.Controller`` (``reset(trajectory)``, ``__call__(t, l_meas, dl_meas) ->
-Command``) and states its control period. :func:`score_policy` runs it on the SPEC section 6
-episodes of ``tripod.benchmarking.episodes`` with ``tripod.simulation.run_episode`` and scores each
-episode with ``tripod.benchmarking.score``: exactly the simulation and the scoring of
+``tripod.control.Controller`` (``reset(trajectory)``, ``__call__(t, l_meas, dl_meas) ->
+Command``) and states its control period. :func:`score_policy` runs it on the episodes of
+``tripod.benchmarking.episodes`` (`docs/conventions.md` section 6) with ``tripod.sim.run_episode``
+and scores each episode with ``tripod.benchmarking.score``: exactly the simulation and the scoring of
 ``benchmarks/tracking.py``. A learned policy is wrapped as a controller that builds the env's
 observation from the same readings (:meth:`envs.packaging.PackagingEnv.observation_at`) and maps
 its action to voltages with the env's own :meth:`~envs.packaging.PackagingEnv.command`.
@@ -17,15 +17,20 @@ Example:
 from __future__ import annotations
 
 import math
+import pickle
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+import stable_baselines3 as sb3
 import yaml
 
 from envs.packaging import PackagingEnv
+from tripod.benchmarking import CONTROLLERS, episodes, make_controller, run_spec
+from tripod.benchmarking import aggregate as bench_aggregate
+from tripod.control import Command
 
 __all__ = [
     "Policy",
@@ -49,7 +54,7 @@ class Policy:
     Attributes:
         name: Row label (``controller`` column).
         control_dt: Control period, s.
-        factory: Makes a fresh controller (``reset``/``__call__`` of ``tripod.simulation``).
+        factory: Makes a fresh controller (``reset``/``__call__`` of ``tripod.control.Controller``).
         meta: Free-form description (training cost of a learned policy, ...).
     """
 
@@ -66,8 +71,6 @@ class Policy:
 def ControllerPolicy(name: str, control_dt: float = 1e-3, label: str | None = None) -> Policy:
     """A controller of ``tripod.benchmarking.make_controller`` (``"compensating-reduced"``,
     ``"compensating-full"``, ``"pd"``, ``"feedforward"``) at period ``control_dt`` (s)."""
-    from tripod.benchmarking import make_controller
-
     dt = float(control_dt)
     return Policy(label or f"{name}@{dt * 1e3:g}ms", dt,
                   lambda: make_controller(name, control_dt=dt), {"kind": "controller"})
@@ -82,13 +85,11 @@ def baseline_policies(control_dts: Sequence[float] = (0.01,), names: Sequence[st
             that of ``benchmarks/tracking.py``).
         names: Controller names (default: all of ``tripod.benchmarking.CONTROLLERS``).
     """
-    from tripod.benchmarking import CONTROLLERS
-
     return [ControllerPolicy(n, dt) for dt in control_dts for n in (names or CONTROLLERS)]
 
 
 class PolicyController:
-    """A trained SB3 model as a ``tripod.simulation`` controller.
+    """A trained SB3 model as a ``tripod.control.Controller``.
 
     Args:
         model: SB3 model (``predict(obs, deterministic=True)``).
@@ -110,8 +111,6 @@ class PolicyController:
             self.env.compensating_controller().reset(self.env.trajectory)
 
     def __call__(self, t: float, l_meas, dl_meas):
-        from tripod.controllers import Command
-
         env = self.env
         k = int(round(t / env.control_dt))
         obs = env.observation_at(k, np.asarray(l_meas, float), np.asarray(dl_meas, float), self._prev)
@@ -131,8 +130,6 @@ def LearnedPolicy(run_dir: str | Path, name: str | None = None) -> Policy:
         run_dir: Folder with ``model.zip`` and ``config.yml`` (``vecnormalize.pkl`` optional).
         name: Row label (default: the folder name).
     """
-    import stable_baselines3 as sb3
-
     run_dir = Path(run_dir)
     with open(run_dir / "config.yml") as f:
         config = yaml.safe_load(f)
@@ -144,8 +141,6 @@ def LearnedPolicy(run_dir: str | Path, name: str | None = None) -> Policy:
     normalizer = None
     vn = run_dir / "vecnormalize.pkl"
     if vn.exists():
-        import pickle
-
         with open(vn, "rb") as f:
             stats = pickle.load(f)
         if stats.norm_obs:
@@ -172,8 +167,6 @@ def aggregate(name: str, condition: str, per_episode: Sequence[dict[str, Any]]) 
     maxima over the episodes that did not fail, totals of violations and failures) plus the
     spreads ``<key>_std`` (population standard deviation over the non-failed episodes) and
     ``<key>_mean`` for :data:`SPREAD_KEYS`."""
-    from tripod.benchmarking import aggregate as bench_aggregate
-
     row = bench_aggregate(name, condition, per_episode)
     good = [s for s in per_episode if not s["failed"]]
     for key in SPREAD_KEYS:
@@ -186,7 +179,8 @@ def aggregate(name: str, condition: str, per_episode: Sequence[dict[str, Any]]) 
 def score_policy(policy: Policy, condition: str, n_episodes: int = 20, seed: int = 0,
                  *, plant_kwargs: dict[str, Any] | None = None
                  ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
-    """Run ``policy`` on the SPEC 6 episodes of ``condition`` and score them.
+    """Run ``policy`` on the episodes of ``condition`` (`docs/conventions.md` section 6) and score
+    them.
 
     Each episode is ``tripod.benchmarking.run_spec`` (the plant of the spec, ``run_episode``,
     ``score``), exactly as ``benchmarks/tracking.py`` runs its controllers.
@@ -196,13 +190,11 @@ def score_policy(policy: Policy, condition: str, n_episodes: int = 20, seed: int
         condition: One of ``tripod.benchmarking.ALL_CONDITIONS``.
         n_episodes: Episodes (the same specs for every policy, given the seed).
         seed: Seed of ``tripod.benchmarking.episodes``.
-        plant_kwargs: Extra :class:`tripod.simulation.Plant` arguments (``dt``, ...).
+        plant_kwargs: Extra :class:`tripod.sim.Plant` arguments (``dt``, ...).
 
     Returns:
         ``(row, per_episode_scores)``; see :func:`aggregate`.
     """
-    from tripod.benchmarking import episodes, run_spec
-
     per = []
     for spec in episodes(condition, n_episodes, seed):
         _, s = run_spec(spec, policy.make_controller(), control_dt=policy.control_dt,

@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import argparse
 import copy
+import importlib
+import inspect
 import platform
 import shlex
 import sys
@@ -31,8 +33,17 @@ import time
 from pathlib import Path
 from typing import Any
 
+import gymnasium
 import numpy as np
+import stable_baselines3
+import torch
 import yaml
+from stable_baselines3 import PPO, SAC, TD3
+from stable_baselines3.common.env_util import make_vec_env
+from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
+from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+
+import envs  # noqa: F401  (registers the tripod ids)
 
 __all__ = ["ALGOS", "HYPERPARAMS_DIR", "load_hyperparams", "parse_kv", "build_parser", "train", "main"]
 
@@ -43,14 +54,13 @@ _META_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "noi
               "env_wrapper")
 
 
-def _algos() -> dict[str, type]:
-    from stable_baselines3 import PPO, SAC, TD3
-
-    return {"ppo": PPO, "sac": SAC, "td3": TD3}
-
-
 #: Supported algorithm names.
 ALGOS = ("ppo", "sac", "td3")
+#: The SB3 class of each algorithm name.
+_ALGO_CLASSES: dict[str, type] = {"ppo": PPO, "sac": SAC, "td3": TD3}
+#: The action-noise class of each ``noise_type`` of a hyperparameter entry.
+_NOISE_CLASSES: dict[str, type] = {"normal": NormalActionNoise,
+                                   "ornstein-uhlenbeck": OrnsteinUhlenbeckActionNoise}
 
 
 def parse_kv(items: list[str] | None) -> dict[str, Any]:
@@ -90,8 +100,6 @@ def load_hyperparams(algo: str, env_id: str, path: Path | None = None) -> dict[s
 
 
 def _policy_kwargs(raw: dict[str, Any] | None) -> dict[str, Any]:
-    import torch
-
     kwargs = dict(raw or {})
     if isinstance(kwargs.get("activation_fn"), str):
         kwargs["activation_fn"] = getattr(torch.nn, kwargs["activation_fn"])
@@ -101,15 +109,9 @@ def _policy_kwargs(raw: dict[str, Any] | None) -> dict[str, Any]:
 def _resolved_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, Any]:
     """The env's constructor defaults updated with ``env_kwargs`` (plain YAML types), so that a
     run folder stays exact when a default changes later."""
-    import inspect
-
-    import gymnasium
-
     spec = gymnasium.spec(env_id)
     entry = spec.entry_point
     if isinstance(entry, str):
-        import importlib
-
         mod, _, name = entry.partition(":")
         entry = getattr(importlib.import_module(mod), name)
     out: dict[str, Any] = {}
@@ -145,16 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
-def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
-    """Train per ``args`` and save the run folder; returns its path."""
-    import torch
-    from stable_baselines3.common.env_util import make_vec_env
-    from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
-    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecNormalize
-
-    import envs  # noqa: F401  (registers the tripod ids)
-
-    torch.set_num_threads(max(1, args.threads))
+def _hyperparams(args: argparse.Namespace) -> dict[str, Any]:
+    """The YAML entry of ``args.algo`` and ``args.env_id`` with the command-line overrides; its
+    ``env_kwargs`` are the YAML ones updated with ``--env-kwargs``."""
     hp = load_hyperparams(args.algo, args.env_id)
     hp.update(parse_kv(args.hyperparams))
     if args.timesteps is not None:
@@ -164,35 +159,42 @@ def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
     env_kwargs = dict(hp.get("env_kwargs") or {})
     env_kwargs.update(parse_kv(args.env_kwargs))
     hp["env_kwargs"] = env_kwargs
-    n_envs = int(hp.get("n_envs", 1))
-    n_timesteps = int(hp["n_timesteps"])
+    return hp
 
-    out: Path = args.out
-    out.mkdir(parents=True, exist_ok=True)
+
+def _make_venv(args: argparse.Namespace, hp: dict[str, Any], n_envs: int) -> VecEnv:
+    """The seeded vectorised envs, wrapped in ``VecNormalize`` when ``hp["normalize"]`` is on."""
     vec_cls = SubprocVecEnv if args.vec_env == "subproc" and n_envs > 1 else DummyVecEnv
-    venv = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs=env_kwargs,
+    venv = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs=hp["env_kwargs"],
                         vec_env_cls=vec_cls)
     normalize = hp.get("normalize", False)
     if normalize:
         norm_kwargs = normalize if isinstance(normalize, dict) else {}
         venv = VecNormalize(venv, gamma=float(hp.get("gamma", 0.99)), **norm_kwargs)
+    return venv
 
+
+def _make_model(args: argparse.Namespace, hp: dict[str, Any], venv: VecEnv):
+    """The SB3 model of ``args.algo`` on ``venv``: the entry's constructor arguments (the keys
+    that are not :data:`_META_KEYS`), its policy kwargs and its action noise."""
     kwargs = {k: v for k, v in hp.items() if k not in _META_KEYS}
     kwargs["policy_kwargs"] = _policy_kwargs(kwargs.get("policy_kwargs"))
     if hp.get("noise_type"):
         n_act = venv.action_space.shape[0]
         sigma = float(hp.get("noise_std", 0.1)) * np.ones(n_act)
-        noise_cls = {"normal": NormalActionNoise,
-                     "ornstein-uhlenbeck": OrnsteinUhlenbeckActionNoise}[hp["noise_type"]]
+        noise_cls = _NOISE_CLASSES[hp["noise_type"]]
         kwargs["action_noise"] = noise_cls(mean=np.zeros(n_act), sigma=sigma)
-    algo_cls = _algos()[args.algo]
-    model = algo_cls(hp.get("policy", "MlpPolicy"), venv, seed=args.seed, device=args.device,
-                     verbose=args.verbose,
-                     tensorboard_log=str(args.tensorboard) if args.tensorboard else None, **kwargs)
+    algo_cls = _ALGO_CLASSES[args.algo]
+    return algo_cls(hp.get("policy", "MlpPolicy"), venv, seed=args.seed, device=args.device,
+                    verbose=args.verbose,
+                    tensorboard_log=str(args.tensorboard) if args.tensorboard else None, **kwargs)
 
-    # What ran, saved before training so that a crashed run still documents itself.
+
+def _save_run_description(out: Path, args: argparse.Namespace, hp: dict[str, Any],
+                          argv: list[str] | None) -> None:
+    """Write ``config.yml``, ``args.yml`` and ``command.txt`` into the run folder ``out``."""
     config = {"algo": args.algo, "env_id": args.env_id, **hp,
-              "env_kwargs_resolved": _resolved_env_kwargs(args.env_id, env_kwargs)}
+              "env_kwargs_resolved": _resolved_env_kwargs(args.env_id, hp["env_kwargs"])}
     with open(out / "config.yml", "w") as f:
         yaml.safe_dump(config, f, sort_keys=False)
     with open(out / "args.yml", "w") as f:
@@ -202,6 +204,31 @@ def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
     (out / "command.txt").write_text(
         shlex.join([".venv/bin/python", "-m", "agents.train", *argv]) + "\n")
 
+
+def _train_info(model, wall: float, n_envs: int) -> dict[str, Any]:
+    """The content of ``train_info.yml``: cost of the run and library versions."""
+    return {"wall_clock_s": round(wall, 2), "timesteps": int(model.num_timesteps),
+            "steps_per_s": round(model.num_timesteps / wall, 1), "n_envs": n_envs,
+            "torch_threads": torch.get_num_threads(), "python": platform.python_version(),
+            "torch": str(torch.__version__), "stable_baselines3": str(stable_baselines3.__version__),
+            "gymnasium": str(gymnasium.__version__), "machine": platform.machine(),
+            "processor": platform.processor() or platform.machine()}
+
+
+def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
+    """Train per ``args`` and save the run folder; returns its path."""
+    torch.set_num_threads(max(1, args.threads))
+    hp = _hyperparams(args)
+    n_envs = int(hp.get("n_envs", 1))
+    n_timesteps = int(hp["n_timesteps"])
+
+    out: Path = args.out
+    out.mkdir(parents=True, exist_ok=True)
+    venv = _make_venv(args, hp, n_envs)
+    model = _make_model(args, hp, venv)
+    # What ran, saved before training so that a crashed run still documents itself.
+    _save_run_description(out, args, hp, argv)
+
     t0 = time.perf_counter()
     model.learn(total_timesteps=n_timesteps, progress_bar=not args.no_progress,
                 tb_log_name=f"{args.algo}_{out.name}")
@@ -209,17 +236,8 @@ def train(args: argparse.Namespace, argv: list[str] | None = None) -> Path:
     model.save(out / "model.zip")
     if isinstance(venv, VecNormalize):
         venv.save(str(out / "vecnormalize.pkl"))
-    import gymnasium
-    import stable_baselines3
-
-    info = {"wall_clock_s": round(wall, 2), "timesteps": int(model.num_timesteps),
-            "steps_per_s": round(model.num_timesteps / wall, 1), "n_envs": n_envs,
-            "torch_threads": torch.get_num_threads(), "python": platform.python_version(),
-            "torch": str(torch.__version__), "stable_baselines3": str(stable_baselines3.__version__),
-            "gymnasium": str(gymnasium.__version__), "machine": platform.machine(),
-            "processor": platform.processor() or platform.machine()}
     with open(out / "train_info.yml", "w") as f:
-        yaml.safe_dump(info, f, sort_keys=False)
+        yaml.safe_dump(_train_info(model, wall, n_envs), f, sort_keys=False)
     venv.close()
     return out
 

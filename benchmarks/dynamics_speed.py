@@ -6,7 +6,7 @@ For each variant it times, side by side in one run and on the same model and sta
 * ``pin.rnea`` and ``pin.constraintDynamics`` (the three loops as CONTACT_3D) -- the raw calls;
 * ``pin.forwardDynamics`` with a given J and gamma (the KKT call the API makes, without the
   assembly of J and gamma in Python);
-* for ``full``, :class:`tripod.polar.PolarForwardDynamics` (the simulator's route: the same
+* for ``full``, :class:`tripod.model.polar.PolarForwardDynamics` (the simulator's route: the same
   mechanism on a polar node tree, f10 by construction, ``pin.constraintDynamics``).
 
 It prints the ratios API / raw. The target of issue 2 is < 3x the raw calls; the inverse dynamics
@@ -27,7 +27,6 @@ import numpy as np
 import pinocchio as pin
 
 import tripod
-from tripod.polar import PolarForwardDynamics
 
 STATES = [
     ([0.0347, 0.0696, 0.868], [0.05, -0.02, 0.03], [0.3, 0.1, -0.2]),
@@ -76,7 +75,7 @@ def bench_variant(variant: str, number: int, repeat: int) -> dict[str, float]:
             model, raw, q, v, tau, J, g, 0.0)), number, repeat) / n,
     }
     if variant == "full":
-        polar = PolarForwardDynamics(robot)
+        polar = robot.polar_dynamics
 
         def polar_call(q, v, a, r, *_):
             return polar.forward(q, v, np.concatenate([r.F, r.servo_torques]))

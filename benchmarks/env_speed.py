@@ -23,6 +23,7 @@ from pathlib import Path
 
 import gymnasium as gym
 import numpy as np
+from stable_baselines3.common.vec_env import SubprocVecEnv
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run as a script from anywhere
 importlib.import_module("envs")                                 # registers tripod/Packaging-v0
@@ -57,8 +58,6 @@ def _make(env_id: str, kwargs: dict, rank: int):
 
 def subproc_speed(env_id: str, steps: int, n_workers: int = 2, **kwargs) -> float:
     """Env steps per second (summed over the workers) of SB3's ``SubprocVecEnv``."""
-    from stable_baselines3.common.vec_env import SubprocVecEnv
-
     venv = SubprocVecEnv([_make(env_id, kwargs, i) for i in range(n_workers)])
     venv.reset()
     rng = np.random.default_rng(0)
@@ -90,7 +89,7 @@ def main(argv: list[str] | None = None) -> int:
                          subproc_speed("tripod/Packaging-v0", args.steps, args.workers, **kw)))
     reacher = None
     try:
-        import mujoco  # noqa: F401
+        import mujoco  # noqa: F401, PLC0415 -- optional dependency: Reacher-v5 only when installed
 
         reacher = single_env_speed("Reacher-v5", max(args.steps, 5000))
         rows.append(("Reacher-v5", "1 env", reacher))

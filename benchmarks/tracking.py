@@ -1,10 +1,10 @@
-"""Tracking benchmark: every controller under every condition of SPEC section 6.
+"""Tracking benchmark: every controller under every condition of docs/conventions.md section 6.
 
     python benchmarks/tracking.py [--quick] [--json PATH] [--guard] [--jobs N] [--episodes N]
                                   [--seed S] [--extras-json PATH]
 
-The packaging move (SPEC section 4) at 1 kHz control on the full plant
-(:class:`tripod.simulation.Plant`: RK4, 1 ms, Baumgarte), for each controller of
+The packaging move (docs/conventions.md section 4) at 1 kHz control on the full plant
+(:class:`tripod.sim.Plant`: RK4, 1 ms, Baumgarte), for each controller of
 :data:`tripod.benchmarking.CONTROLLERS` on the same episodes (:func:`tripod.benchmarking.episodes`,
 fixed seed). Prints a Markdown table (RMS and max error of E in mm, peak |F|, peak |u|, limit
 violations, failures); ``--json`` writes the rows (a list of dicts with at least the keys of
@@ -40,6 +40,8 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
 
 from tripod import benchmarking as bm  # noqa: E402
+from tripod.control import CompensatingController  # noqa: E402
+from tripod.sim.analysis import drift_study  # noqa: E402
 from tripod.trajectories import PackagingParabola  # noqa: E402
 
 QUICK_EPISODES = 2
@@ -86,8 +88,6 @@ def ablations(seed: int = 0, n_noise: int = 4) -> list[dict[str, Any]]:
     """The design choices of docs/tracking.md, one at a time, for the compensating controller
     (full model) on the packaging move: hold compensation, control period, servo feed-forward,
     and the rate-sensor noise behind the ``noise`` condition."""
-    from tripod.controllers import CompensatingController as CC
-
     move = PackagingParabola.from_params()
     nominal = bm.episodes("nominal", 1, seed)
     noise = bm.episodes("noise", n_noise, seed)
@@ -99,15 +99,15 @@ def ablations(seed: int = 0, n_noise: int = 4) -> list[dict[str, Any]]:
         cond = "noise" if specs is noise else "nominal"
         rows.append({"variant": label, **bm.aggregate("compensating-full", cond, scores)})
 
-    add("as benchmarked (hold compensation, 1 ms)", CC("full"), nominal)
-    add("no hold compensation", CC("full", hold_compensation=False), nominal)
+    add("as benchmarked (hold compensation, 1 ms)", CompensatingController("full"), nominal)
+    add("no hold compensation", CompensatingController("full", hold_compensation=False), nominal)
     for T in (2e-3, 5e-4):
-        add(f"control period {T * 1e3:g} ms", CC("full", control_dt=T), nominal, control_dt=T,
-            dt=min(T, 1e-3))
-    add("servo feed-forward 'model'", CC("full", servo_feedforward="model"), nominal)
-    add("servo feed-forward 'none'", CC("full", servo_feedforward="none"), nominal)
+        add(f"control period {T * 1e3:g} ms", CompensatingController("full", control_dt=T), nominal,
+            control_dt=T, dt=min(T, 1e-3))
+    add("servo feed-forward 'model'", CompensatingController("full", servo_feedforward="model"), nominal)
+    add("servo feed-forward 'none'", CompensatingController("full", servo_feedforward="none"), nominal)
     for rate, label in ((0.0, "0"), (1.4e-3, "1.4 mm/s"), (None, "14 mm/s (benchmark)")):
-        add(f"noise 0.1 mm, rate noise {label}", CC("full"), noise, rate_noise_std=rate)
+        add(f"noise 0.1 mm, rate noise {label}", CompensatingController("full"), noise, rate_noise_std=rate)
     return rows
 
 
@@ -142,7 +142,7 @@ def guard(rows: list[dict[str, Any]]) -> list[str]:
     return problems
 
 
-def main(argv: list[str] | None = None) -> int:
+def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="the CI subset (< 2 min on 2 cores)")
     parser.add_argument("--json", metavar="PATH", help="write the rows as JSON")
@@ -156,23 +156,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="benchmark seed (default 0)")
     parser.add_argument("--jobs", type=int, default=min(os.cpu_count() or 1, 8), metavar="N",
                         help="worker processes (default: the CPU count, at most 8)")
-    args = parser.parse_args(argv)
-    n = args.episodes if args.episodes is not None else (QUICK_EPISODES if args.quick
-                                                        else FULL_EPISODES)
-    if n < 1 or args.jobs < 1:
-        parser.error("--episodes and --jobs must be >= 1")
+    return parser
 
-    wall0 = time.perf_counter()
-    cells = _cells(args.quick, n, args.seed)
-    extra_cells = []
-    if not args.quick:
-        for motion in bm.motions():
-            for controller in bm.CONTROLLERS:
-                extra_cells.append((controller, "nominal", bm.episodes("nominal", 1, args.seed),
-                                    motion))
-    results = _run(cells + extra_cells, args.jobs)
-    rows, motion_rows, cpu = [], [], 0.0
-    n_episodes = 0
+
+def _collect(results) -> tuple[list[dict], list[dict], float, int]:
+    """(condition rows, motion rows, CPU seconds, episodes) of the run cells."""
+    rows, motion_rows, cpu, n_episodes = [], [], 0.0, 0
     for controller, condition, scores, cpu_s, motion in results:
         cpu += cpu_s
         n_episodes += len(scores)
@@ -185,67 +174,98 @@ def main(argv: list[str] | None = None) -> int:
             rows.append(row)
     order = {c: k for k, c in enumerate(bm.ALL_CONDITIONS)}
     rows.sort(key=lambda r: (order[r["condition"]], bm.CONTROLLERS.index(r["controller"])))
+    return rows, motion_rows, cpu, n_episodes
+
+
+def _print_motions(motion_rows: list[dict]) -> None:
+    print("\n## The ten motion types (nominal)\n")
+    print("| motion | controller | RMS E [mm] | max E [mm] | peak abs(F) [N] | "
+          "peak abs(u) [V] | violations | failures | max drift [m] |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    for r in motion_rows:
+        print(f"| {r['motion']} | {r['controller']} | {bm._fmt(r['rms_mm'])} | "
+              f"{bm._fmt(r['max_mm'])} | {bm._fmt(r['peak_force_N'])} | "
+              f"{bm._fmt(r['peak_voltage_V'])} | {r['violations']} | {r['failures']} | "
+              f"{r['max_constraint_violation_m']:.1e} |")
+
+
+def _print_drift_study() -> list[dict]:
+    print("\n## Integrator and constraint stabilisation (compensating-full, packaging, "
+          "1 ms)\n")
+    drift_rows = drift_study()
+    print("| integrator | stabilisation | dt [ms] | max constraint violation [m] | "
+          "final abs(J v) [m/s] | RMS E [mm] | max E [mm] | ms per step |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|")
+    for r in drift_rows:
+        print(f"| {r['integrator']} | {r['stabilisation']} | {1e3 * r.get('dt', 1e-3):g} | "
+              f"{r['max_violation_m']:.2e} | {r['final_velocity_violation']:.2e} | "
+              f"{r['rms_mm']:.5f} | {r['max_mm']:.5f} | {r['ms_per_step']:.3f} |")
+    return drift_rows
+
+
+def _print_ablations(seed: int) -> list[dict]:
+    print("\n## Design choices, one at a time (compensating-full, packaging)\n")
+    ablation_rows = ablations(seed)
+    print("| variant | condition | episodes | RMS E [mm] | max E [mm] | peak abs(u) [V] | "
+          "violations |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for r in ablation_rows:
+        print(f"| {r['variant']} | {r['condition']} | {r['episodes']} | "
+              f"{bm._fmt(r['rms_mm'])} | {bm._fmt(r['max_mm'])} | "
+              f"{bm._fmt(r['peak_voltage_V'])} | {r['violations']} |")
+    return ablation_rows
+
+
+def _write_json(path_text: str, obj: Any) -> None:
+    path = Path(path_text)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(_json_safe(obj), indent=1) + "\n")
+
+
+def _check_guard(rows: list[dict]) -> int:
+    problems = guard(rows)
+    for p in problems:
+        print(f"GUARD FAILED: {p}", file=sys.stderr)
+    if problems:
+        return 1
+    print(f"guard passed: {GUARD_CONTROLLER} nominal RMS "
+          f"{[r for r in rows if r['controller'] == GUARD_CONTROLLER][0]['rms_mm']:.5f} mm "
+          f"<= {bm.GUARD_NOMINAL_RMS_MM} mm, no failures, drift <= {bm.DRIFT_BOUND_M} m",
+          file=sys.stderr)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = _parser()
+    args = parser.parse_args(argv)
+    n = args.episodes if args.episodes is not None else (QUICK_EPISODES if args.quick
+                                                        else FULL_EPISODES)
+    if n < 1 or args.jobs < 1:
+        parser.error("--episodes and --jobs must be >= 1")
+
+    wall0 = time.perf_counter()
+    cells = _cells(args.quick, n, args.seed)
+    if not args.quick:
+        cells += [(controller, "nominal", bm.episodes("nominal", 1, args.seed), motion)
+                  for motion in bm.motions() for controller in bm.CONTROLLERS]
+    rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs))
     mode = "quick" if args.quick else "full"
     print(f"## Tracking benchmark ({mode}: packaging move, 1 kHz, seed {args.seed})\n")
     print(bm.markdown_table(rows))
-    drift_rows = []
+    drift_rows, ablation_rows = [], []
     if not args.quick:
-        print("\n## The ten motion types (nominal)\n")
-        print("| motion | controller | RMS E [mm] | max E [mm] | peak abs(F) [N] | "
-              "peak abs(u) [V] | violations | failures | max drift [m] |")
-        print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
-        for r in motion_rows:
-            print(f"| {r['motion']} | {r['controller']} | {bm._fmt(r['rms_mm'])} | "
-                  f"{bm._fmt(r['max_mm'])} | {bm._fmt(r['peak_force_N'])} | "
-                  f"{bm._fmt(r['peak_voltage_V'])} | {r['violations']} | {r['failures']} | "
-                  f"{r['max_constraint_violation_m']:.1e} |")
-        from tripod.simulation import drift_study
-
-        print("\n## Integrator and constraint stabilisation (compensating-full, packaging, "
-              "1 ms)\n")
-        drift_rows = drift_study()
-        print("| integrator | stabilisation | dt [ms] | max constraint violation [m] | "
-              "final abs(J v) [m/s] | RMS E [mm] | max E [mm] | ms per step |")
-        print("|---|---|---:|---:|---:|---:|---:|---:|")
-        for r in drift_rows:
-            print(f"| {r['integrator']} | {r['stabilisation']} | {1e3 * r.get('dt', 1e-3):g} | "
-                  f"{r['max_violation_m']:.2e} | {r['final_velocity_violation']:.2e} | "
-                  f"{r['rms_mm']:.5f} | {r['max_mm']:.5f} | {r['ms_per_step']:.3f} |")
-    ablation_rows = []
-    if not args.quick:
-        print("\n## Design choices, one at a time (compensating-full, packaging)\n")
-        ablation_rows = ablations(args.seed)
-        print("| variant | condition | episodes | RMS E [mm] | max E [mm] | peak abs(u) [V] | "
-              "violations |")
-        print("|---|---|---:|---:|---:|---:|---:|")
-        for r in ablation_rows:
-            print(f"| {r['variant']} | {r['condition']} | {r['episodes']} | "
-                  f"{bm._fmt(r['rms_mm'])} | {bm._fmt(r['max_mm'])} | "
-                  f"{bm._fmt(r['peak_voltage_V'])} | {r['violations']} |")
+        _print_motions(motion_rows)
+        drift_rows = _print_drift_study()
+        ablation_rows = _print_ablations(args.seed)
     wall = time.perf_counter() - wall0
     print(f"\n{n_episodes} episodes in {wall:.1f} s wall ({args.jobs} job(s)), "
           f"{cpu / max(n_episodes, 1):.2f} s CPU per episode", file=sys.stderr)
     if args.json:
-        path = Path(args.json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(_json_safe(rows), indent=1) + "\n")
+        _write_json(args.json, rows)
     if args.extras_json and not args.quick:
-        path = Path(args.extras_json)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(_json_safe({"motions": motion_rows,
-                                               "integrators": drift_rows,
-                                               "ablations": ablation_rows}), indent=1) + "\n")
-    if args.guard:
-        problems = guard(rows)
-        for p in problems:
-            print(f"GUARD FAILED: {p}", file=sys.stderr)
-        if problems:
-            return 1
-        print(f"guard passed: {GUARD_CONTROLLER} nominal RMS "
-              f"{[r for r in rows if r['controller'] == GUARD_CONTROLLER][0]['rms_mm']:.5f} mm "
-              f"<= {bm.GUARD_NOMINAL_RMS_MM} mm, no failures, drift <= {bm.DRIFT_BOUND_M} m",
-              file=sys.stderr)
-    return 0
+        _write_json(args.extras_json, {"motions": motion_rows, "integrators": drift_rows,
+                                       "ablations": ablation_rows})
+    return _check_guard(rows) if args.guard else 0
 
 
 if __name__ == "__main__":

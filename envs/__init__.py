@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from gymnasium.envs.registration import register, registry
 
-from .packaging import DEFAULT_MAX_EPISODE_STEPS, PackagingEnv
+from envs.packaging import DEFAULT_MAX_EPISODE_STEPS, PackagingEnv
 
 __all__ = ["PackagingEnv", "ENV_IDS", "DEFAULT_MAX_EPISODE_STEPS"]
 

@@ -1,7 +1,11 @@
 """The packaging task of the tripod as a gymnasium environment (``tripod/Packaging-v0``).
 
-The env wraps :class:`tripod.simulation.Plant` (the full constrained model with the actuators) and
-the paper's packaging move (7); see :class:`PackagingEnv` for the spaces, rewards and arguments.
+The env wraps :class:`tripod.sim.Plant` (the full constrained model with the actuators) and the
+paper's packaging move (7); see :class:`PackagingEnv` for the spaces, rewards and arguments. Its
+``step`` is laid out as gymnasium's v5 MuJoCo envs: simulate, then the observation
+(:meth:`PackagingEnv._get_obs`), the reward terms (:meth:`PackagingEnv._get_rew`) and the
+termination (:meth:`PackagingEnv._termination`). The 3-D view is
+:class:`tripod.viz.renderer.TripodRenderer`.
 """
 
 from __future__ import annotations
@@ -14,9 +18,15 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from tripod.control import CompensatingController
 from tripod.exceptions import NonFiniteInputError, TripodError
+from tripod.model.robot import Tripod
+from tripod.model.servo import ServoModel
 from tripod.parameters import Parameters
+from tripod.sim import Plant
 from tripod.trajectories import PackagingParabola
+from tripod.trajectories.reference import reference_samples
+from tripod.viz.renderer import TripodRenderer
 
 __all__ = [
     "PackagingEnv",
@@ -48,6 +58,8 @@ OBSERVATION_SCALES = np.array(
 _OBS_BOUND = 10.0
 # Tolerance on the action bounds for float32 rounding of an action at +-1.
 _ACTION_TOL = 1e-6
+# Errors of the controller or the plant that end an episode (termination) instead of raising.
+_STEP_ERRORS = (TripodError, FloatingPointError, np.linalg.LinAlgError)
 
 
 @dataclass(frozen=True)
@@ -72,7 +84,7 @@ class PackagingEnv(gym.Env):
     ## Description
     The tripod parallel manipulator carries a payload from the container to the conveyor along the
     paper's parabola (7) in the vertical plane y = y0, in tau = 3.2 s, with the gripper keeping its
-    world orientation. The plant is :class:`tripod.simulation.Plant`: the **full** constrained model
+    world orientation. The plant is :class:`tripod.sim.Plant`: the **full** constrained model
     (16 coordinates, 10 constraints) driven through the LA36 actuator characteristic (21) with the
     24 V limit, stroke end-stops, servo loops on the gripper and potentiometer noise. The agent
     sees only what the paper's controller sees: the measured leg lengths and rates, and the
@@ -93,7 +105,7 @@ class PackagingEnv(gym.Env):
     | 1   | u_2 = 24 a_1                   | u_2 = u_2^comp + `residual_scale` a_1                 | V    |
     | 2   | u_3 = 24 a_2                   | u_3 = u_3^comp + `residual_scale` a_2                 | V    |
 
-    u^comp is the compensating controller (19)-(21) (`tripod.controllers.CompensatingController`,
+    u^comp is the compensating controller (19)-(21) (`tripod.control.CompensatingController`,
     reduced model, nominal 2 kg payload, built for the env's `control_dt`) evaluated at the same
     instant on the same readings; a zero residual action is exactly that controller (the env
     reproduces `tripod.benchmarking.run_spec` with it, tested). The sum is clipped to +-u_max =
@@ -165,9 +177,9 @@ class PackagingEnv(gym.Env):
     | `termination_penalty` | **float**       | `100.0`      | reward subtracted on termination         |
     | `max_tracking_error`  | **float**       | `0.05`       | error of E that terminates, m            |
     | `randomize_payload`   | **bool**        | `False`      | draw m_w from `payload_range` per reset  |
-    | `payload_range`       | **tuple**       | `(0.0, 5.0)` | payload range, kg (SPEC 6)               |
+    | `payload_range`       | **tuple**       | `(0.0, 5.0)` | payload range, kg (see below)            |
     | `randomize_friction`  | **bool**        | `False`      | draw the xi factor from `friction_range` |
-    | `friction_range`      | **tuple**       | `(0.5, 1.5)` | factor on xi = 100 N s/m (SPEC 6)        |
+    | `friction_range`      | **tuple**       | `(0.5, 1.5)` | factor on xi = 100 N s/m (see below)     |
     | `sensor_noise_std`    | **float**       | `0.0`        | potentiometer noise std, m               |
     | `render_mode`         | **str \| None** | `None`       | `"rgb_array"` or `"human"`               |
     | `width`               | **int**         | `480`        | frame width, px                          |
@@ -177,10 +189,12 @@ class PackagingEnv(gym.Env):
     from `self.np_random` (seeded by `reset(seed=...)`). `reset(options=...)` fixes the episode:
     `options={"episode": spec}` with a `tripod.benchmarking.EpisodeSpec` (or an
     :class:`EpisodeOptions`), or the keys `payload_mass`, `friction_scale`, `noise_std`,
-    `noise_seed` directly; given values override the randomisation for that episode.
+    `noise_seed` directly; given values override the randomisation for that episode. The default
+    ranges are those of the benchmark conditions, `docs/conventions.md` section 6.
 
     ## Version History
-    * v0: Initial version (full plant, voltage and residual modes, SPEC 6 randomisation).
+    * v0: Initial version (full plant, voltage and residual modes, randomisation of
+      `docs/conventions.md` section 6).
     """
 
     metadata: dict[str, Any] = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
@@ -300,8 +314,6 @@ class PackagingEnv(gym.Env):
         """
         super().reset(seed=seed)
         self.episode = ep = self._draw_episode(options)
-        from tripod.simulation import Plant
-
         self.plant = Plant(dt=self.physics_dt, sensor_noise_std=ep.noise_std,
                            payload_mass=ep.payload_mass, friction_scale=ep.friction_scale,
                            seed=ep.seed)
@@ -314,7 +326,7 @@ class PackagingEnv(gym.Env):
         self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
         if self.render_mode == "human":
             self.render()
-        return self._observation(), {"episode_options": ep}
+        return self._get_obs(), {"episode_options": ep}
 
     def _initial_state(self) -> tuple[np.ndarray, np.ndarray]:
         robot = self.plant.robot
@@ -324,7 +336,8 @@ class PackagingEnv(gym.Env):
     def _ref_index(self, k: int) -> int:
         return min(k, self._ref["l"].shape[0] - 1)
 
-    def _observation(self) -> np.ndarray:
+    def _get_obs(self) -> np.ndarray:
+        """The observation of the current step and readings."""
         return self.observation_at(self._k, *self._meas, self._prev_action)
 
     def observation_at(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray,
@@ -350,8 +363,6 @@ class PackagingEnv(gym.Env):
     def compensating_controller(self):
         """The compensating controller of the residual mode (created on first use)."""
         if self.controller is None:
-            from tripod.controllers import CompensatingController
-
             self.controller = CompensatingController(model_variant="reduced",
                                                      control_dt=self.control_dt)
             self.controller.reset(self.trajectory)
@@ -408,35 +419,70 @@ class PackagingEnv(gym.Env):
         if self.plant is None:
             raise RuntimeError("call reset() before step()")
         a = self._check_action(action)
-        reason = None
+        u, reason = self._do_simulation(a)
+        self._k += 1
+        err, reason = self._termination(reason)
+        terminated = reason is not None
+        reward, reward_info = self._get_rew(a, u, err, terminated)
+        self._prev_action = a
+        info = {**reward_info, "tracking_error": err, "voltages": u, "t": self.t,
+                "termination": reason}
+        if self.render_mode == "human":
+            self.render()
+        return self._get_obs(), reward, terminated, False, info
+
+    def _do_simulation(self, a: np.ndarray) -> tuple[np.ndarray, str | None]:
+        """Command ``a`` on the current readings and hold it for ``n_substeps`` plant steps.
+
+        Returns:
+            The applied voltages (3,), V (0 when the controller failed), and the reason that ends
+            the episode (a controller or plant error, a plant event) or ``None``.
+        """
         try:
             u, servo = self.command(a, self._k, *self._meas)
-        except (TripodError, FloatingPointError, np.linalg.LinAlgError) as exc:
-            u, servo = np.zeros(3), self.servo_targets(self._k)
-            reason = f"controller: {type(exc).__name__}: {exc}"
-        if reason is None:
-            try:
-                for j in range(self.n_substeps):
-                    event = self.plant.step(u, servo if j == 0 else None)  # targets held
-                    if event is not None:
-                        reason = f"event: {event.kind}"
-                        break
-            except (TripodError, FloatingPointError, np.linalg.LinAlgError) as exc:
-                reason = f"plant: {type(exc).__name__}: {exc}"
-        self._k += 1
+        except _STEP_ERRORS as exc:
+            return np.zeros(3), f"controller: {type(exc).__name__}: {exc}"
+        try:
+            for j in range(self.n_substeps):
+                event = self.plant.step(u, servo if j == 0 else None)  # targets held
+                if event is not None:
+                    return u, f"event: {event.kind}"
+        except _STEP_ERRORS as exc:
+            return u, f"plant: {type(exc).__name__}: {exc}"
+        return u, None
+
+    def _termination(self, reason: str | None) -> tuple[float, str | None]:
+        """After a step: read the sensors and measure the error of E, unless ``reason`` (from the
+        simulation) already ends the episode.
+
+        Returns:
+            The position error of E, m (``inf`` when the episode ended before it was measured),
+            and the termination reason (``None``: the episode goes on).
+        """
         q, v = self.plant.q, self.plant.v
         if reason is None and not (np.isfinite(q).all() and np.isfinite(v).all()):
             reason = "non-finite state"
-        err = math.inf
-        if reason is None:
-            self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
-            i = self._ref_index(self._k)
-            err = float(np.linalg.norm(self.plant.point_E() - self._ref["E"][i]))
-            if not math.isfinite(err):
-                reason = "non-finite state"
-            elif err > self.max_tracking_error:
-                reason = f"tracking error {err * 1e3:.1f} mm > {self.max_tracking_error * 1e3:.1f} mm"
-        terminated = reason is not None
+        if reason is not None:
+            return math.inf, reason
+        self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
+        i = self._ref_index(self._k)
+        err = float(np.linalg.norm(self.plant.point_E() - self._ref["E"][i]))
+        if not math.isfinite(err):
+            reason = "non-finite state"
+        elif err > self.max_tracking_error:
+            reason = f"tracking error {err * 1e3:.1f} mm > {self.max_tracking_error * 1e3:.1f} mm"
+        return err, reason
+
+    def _get_rew(self, a: np.ndarray, u: np.ndarray, err: float, terminated: bool
+                 ) -> tuple[float, dict[str, float]]:
+        """The reward of a step and its weighted terms (the ``reward_*`` keys of ``info``).
+
+        Args:
+            a: The action, (3,).
+            u: The applied voltages, (3,) V.
+            err: The position error of E after the step, m.
+            terminated: Whether the step ends the episode.
+        """
         track = -self.tracking_weight * (min(err, self.max_tracking_error) / 0.01)
         effort = -self.effort_weight * float(np.mean((u / self.u_max) ** 2))
         smooth = -self.smoothness_weight * float(np.mean((a - self._prev_action) ** 2))
@@ -446,13 +492,8 @@ class PackagingEnv(gym.Env):
             term = -(self.termination_penalty + self.tracking_weight
                      * (self.max_tracking_error / 0.01) * steps_left)
         reward = track + effort + smooth + term
-        self._prev_action = a
-        info = {"reward_tracking": track, "reward_effort": effort, "reward_smoothness": smooth,
-                "reward_termination": term, "tracking_error": err, "voltages": u,
-                "t": self.t, "termination": reason}
-        if self.render_mode == "human":
-            self.render()
-        return self._observation(), float(reward), terminated, False, info
+        return float(reward), {"reward_tracking": track, "reward_effort": effort,
+                               "reward_smoothness": smooth, "reward_termination": term}
 
     # --- rendering ----------------------------------------------------------------------------
     def render(self):
@@ -461,7 +502,7 @@ class PackagingEnv(gym.Env):
             gym.logger.warn("render() called without a render_mode; pass render_mode='rgb_array'")
             return None
         if self._renderer is None:
-            self._renderer = _Renderer(self.params, self._ref["M"], self.width, self.height,
+            self._renderer = TripodRenderer(self.params, self._ref["M"], self.width, self.height,
                                        human=self.render_mode == "human")
         q = None if self.plant is None else self.plant.q
         robot = None if self.plant is None else self.plant.robot
@@ -477,10 +518,8 @@ class PackagingEnv(gym.Env):
 
 def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[str, np.ndarray]:
     """Programmed quantities at the control instants k dt, k = 0..round(tau / dt) (each (N, .)),
-    from ``tripod.simulation.reference_samples`` (the samples ``run_episode`` uses)."""
-    from tripod.robot import Tripod
-    from tripod.simulation import ServoModel, reference_samples
-
+    from :func:`tripod.trajectories.reference.reference_samples` (the samples ``run_episode``
+    uses)."""
     n = int(round(traj.duration / dt)) + 1
     t = np.minimum(np.arange(n) * dt, traj.duration)
     t[-1] = traj.duration
@@ -489,76 +528,3 @@ def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[s
     servo = ServoModel.for_robot(Tripod("full", params=params)).target_for(ref.gripper, ref.dgripper)
     return {"t": t, "M": ref.p, "E": ref.p_E, "l": ref.l, "dl": ref.dl, "ddl": ref.ddl,
             "servo": servo}
-
-
-class _Renderer:
-    """Matplotlib (Agg) 3-D view of the legs, M, the gripper and the path, fixed frame size."""
-
-    def __init__(self, params: Parameters, path: np.ndarray, width: int, height: int, human: bool):
-        if not human:
-            from matplotlib.backends.backend_agg import FigureCanvasAgg
-            from matplotlib.figure import Figure
-
-            self.fig = Figure(figsize=(width / 100, height / 100), dpi=100)
-            FigureCanvasAgg(self.fig)
-            self.plt = None
-        else:
-            import matplotlib.pyplot as plt
-
-            self.plt = plt
-            plt.ion()
-            self.fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
-        self.width, self.height = width, height
-        self.params = params
-        ax = self.fig.add_subplot(111, projection="3d")
-        self.ax = ax
-        base = np.array(params.base_points)
-        tri = np.vstack([base, base[:1]])
-        ax.plot(tri[:, 0], tri[:, 1], tri[:, 2], color="0.3", lw=2)
-        ax.plot(path[:, 0], path[:, 1], path[:, 2], "--", color="tab:green", lw=1, label="path of M")
-        self.housings = [ax.plot([], [], [], color="tab:blue", lw=5)[0] for _ in range(3)]
-        self.rods = [ax.plot([], [], [], color="tab:orange", lw=2.5)[0] for _ in range(3)]
-        self.gripper = ax.plot([], [], [], color="k", lw=3)[0]
-        self.node = ax.plot([], [], [], "o", color="tab:red", ms=6, label="M")[0]
-        self.tip = ax.plot([], [], [], "s", color="tab:purple", ms=4, label="E")[0]
-        ax.set_xlim(-0.4, 0.4)
-        ax.set_ylim(-0.3, 0.5)
-        ax.set_zlim(1.3, -0.05)           # z points down
-        ax.set_xlabel("x, m")
-        ax.set_ylabel("y, m")
-        ax.set_zlabel("z, m (down)")
-        ax.view_init(elev=15, azim=-60)
-        ax.legend(loc="upper right", fontsize=7)
-        self.title = ax.set_title("")
-
-    def draw(self, robot, q, t: float) -> np.ndarray:
-        p = self.params
-        if robot is not None and q is not None and np.isfinite(q).all():
-            M = robot.point_M(q)
-            E = robot.point_E(q)
-            for i, b in enumerate(np.array(p.base_points)):
-                u = M - b
-                u = u / max(np.linalg.norm(u), 1e-9)
-                h = b + p.l0 * u
-                self.housings[i].set_data_3d([b[0], h[0]], [b[1], h[1]], [b[2], h[2]])
-                r0 = M - p.l0 * u
-                self.rods[i].set_data_3d([r0[0], M[0]], [r0[1], M[1]], [r0[2], M[2]])
-            self.gripper.set_data_3d([M[0], E[0]], [M[1], E[1]], [M[2], E[2]])
-            self.node.set_data_3d([M[0]], [M[1]], [M[2]])
-            self.tip.set_data_3d([E[0]], [E[1]], [E[2]])
-        self.title.set_text(f"t = {t:.2f} s")
-        self.fig.canvas.draw()
-        if self.plt is not None:
-            self.plt.pause(1e-3)
-        buf = np.asarray(self.fig.canvas.buffer_rgba())
-        frame = np.ascontiguousarray(buf[:, :, :3])
-        if frame.shape[:2] != (self.height, self.width):   # HiDPI backends: crop/pad to size
-            out = np.full((self.height, self.width, 3), 255, np.uint8)
-            h, w = min(self.height, frame.shape[0]), min(self.width, frame.shape[1])
-            out[:h, :w] = frame[:h, :w]
-            frame = out
-        return frame
-
-    def close(self) -> None:
-        if self.plt is not None:
-            self.plt.close(self.fig)

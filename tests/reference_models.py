@@ -3,7 +3,7 @@
 They exist to verify the project's Pinocchio dynamics by routes that share no code with it. Only
 the parameter set (:class:`tripod.parameters.Parameters`, plain numbers) is shared.
 
-Conventions (``../shared/SPEC.md`` section 1): z points down, gravity is +g along +z; base points
+Conventions (``docs/conventions.md`` section 1): z points down, gravity is +g along +z; base points
 A = (0, OA, 0), B = (OB, 0, 0), C = (-OB, 0, 0) of legs 1, 2, 3; Cardan joint
 R_i = Rx(phi_i) Ry(delta_i) with leg axis u_i = (sin d, -cos d sin p, cos d cos p); F_i > 0
 lengthens leg i; rod friction -xi dl_i/dt on l_i.
@@ -33,8 +33,8 @@ Full model extras: node (m4, central inertia I_node, rotating with gamma = atan(
 y), gripper link 5 (m5 at M, rotating with gamma + psi about y), link 6, link 7 and payload with
 c.o.m. on the gripper axis a = Ry(gamma) Ry(psi) Rx(alpha) Rz(beta) e_z at l_c6, l_c7, l_cw below
 M. Link 6's orientation is Ry(gamma + psi) Rx(alpha); link 7 and the payload add Rz(beta). All
-node and gripper central inertias are isotropic (SPEC section 2), so their rotational energy is
-0.5 I |omega|^2 in any frame.
+node and gripper central inertias are isotropic (``docs/conventions.md`` section 2), so their
+rotational energy is 0.5 I |omega|^2 in any frame.
 
 Example:
     >>> import numpy as np
@@ -50,6 +50,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import sympy as sp
+from hypothesis import strategies as st
 
 from tripod.parameters import Parameters
 
@@ -227,7 +228,7 @@ class ReferenceTripod:
     Args:
         variant: ``"reduced"`` (coordinates p of M, everything below M lumped at M) or ``"full"``
             (coordinates p and the gripper angles psi, alpha, beta).
-        params: Parameter set (default: SPEC v1).
+        params: Parameter set (default: v1).
     """
 
     def __init__(self, variant: str = "reduced", params: Parameters | None = None):
@@ -381,7 +382,7 @@ def newton_euler_reduced(params: Parameters, p, dp, ddp) -> tuple[np.ndarray, np
 
 
 def packaging_trajectory(params: Parameters, t):
-    """The packaging move of SPEC section 4 (7), the default parabola through start and end.
+    """The packaging move of docs/conventions.md section 4 (7), the default parabola through start and end.
 
     x(t) = x0 + (xk - x0)(t/tau - sin(2 pi t/tau)/(2 pi)), y = y0, z = a x^2 + c x + z0 with
     c = -a x0 (so z(0) = z0) and a = (zk - z0)/(xk (xk - x0)) (so z(tau) = zk).
@@ -433,8 +434,6 @@ def workspace_points(params: Parameters | None = None, margin: float = 0.01):
     The box x in [-0.3, 0.3], y in [-0.3, 0.4], z in [0.75, 1.2] m holds the whole workspace of the
     v1 set; about half of it is inside the stroke, so the filter rejects about one draw in two.
     """
-    from hypothesis import strategies as st
-
     params = Parameters() if params is None else params
     box = st.tuples(st.floats(-0.3, 0.3), st.floats(-0.3, 0.4), st.floats(0.75, 1.2))
     return box.map(np.array).filter(lambda p: in_workspace(params, p, margin))

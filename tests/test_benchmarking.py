@@ -13,11 +13,12 @@ import pytest
 
 import tripod
 from tripod import benchmarking as bm
+from tripod.control import Controller
 from tripod.exceptions import ParameterError
 from tripod.parameters import Parameters
-from tripod.plots import plot_comparison, plot_episode
-from tripod.simulation import Controller, PlantEvent, SimulationLog, run_episode
-from tripod.trajectories import PointToPoint, Trajectory, check_feasibility
+from tripod.sim import Plant, PlantEvent, SimulationLog, run_episode
+from tripod.trajectories import Line, Trajectory, check_feasibility
+from tripod.viz.control_plots import plot_comparison, plot_episode
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -49,7 +50,7 @@ def test_episodes_are_reproducible_and_prefix_stable():
 
 
 def test_episodes_draw_the_spec_section_6_conditions():
-    """Each condition varies only its own quantity, within the SPEC ranges."""
+    """Each condition varies only its own quantity, within the ranges of ``docs/conventions.md`` section 6."""
     n = 200
     nominal = bm.episodes("nominal", n)
     assert all((e.payload_mass, e.friction_scale, e.noise_std) == (2.0, 1.0, 0.0) for e in nominal)
@@ -116,7 +117,7 @@ def test_make_controller_and_run_spec():
         bm.make_controller("bang-bang")
     spec = bm.episodes("payload", 1)[0]
     start = np.array([0.0347, 0.0696, 0.868])
-    move = PointToPoint(start=start, end=start + [0.01, 0.0, 0.0], duration=0.3)
+    move = Line.point_to_point(start=start, end=start + [0.01, 0.0, 0.0], duration=0.3)
     log, s = bm.run_spec(spec, bm.make_controller("compensating-full"), move)
     assert log is not None and not s["failed"]
     assert log.plant.count(f"m_w={spec.payload_mass}") == 1
@@ -129,11 +130,12 @@ def test_make_controller_and_run_spec():
 
 
 def test_motions_cover_the_ten_classes_within_the_ratings():
-    """motions(): one instance of each of the ten classes, feasible for the LA36 and servos."""
+    """motions(): one instance of each of the paper's ten motions (five of them the kinds of
+    ``Line``), feasible for the LA36 and servos."""
     ms = bm.motions()
     assert len(ms) == 10
-    classes = {type(m) for m in ms.values()}
-    assert len(classes) == 10 and all(issubclass(c, Trajectory) for c in classes)
+    kinds = {(type(m), getattr(m, "kind", None)) for m in ms.values()}
+    assert len(kinds) == 10 and all(issubclass(c, Trajectory) for c, _ in kinds)
     robot = tripod.Tripod("full")
     for name, m in ms.items():
         assert check_feasibility(robot, m, samples=60).ok, name
@@ -169,8 +171,8 @@ def test_guard_passes_good_rows_and_flags_regressions():
 def test_figures_are_written(tmp_path):
     """plot_episode and plot_comparison write PNG files."""
     start = np.array([0.0347, 0.0696, 0.868])
-    move = PointToPoint(start=start, end=start + [0.01, 0.0, 0.0], duration=0.2)
-    log = run_episode(tripod.simulation.Plant(), bm.make_controller("pd"), move)
+    move = Line.point_to_point(start=start, end=start + [0.01, 0.0, 0.0], duration=0.2)
+    log = run_episode(Plant(), bm.make_controller("pd"), move)
     paths = [plot_episode(log, tmp_path / "a" / "pd.png"),
              plot_comparison({"pd": log}, tmp_path / "cmp.png")]
     for path in paths:

@@ -2,7 +2,7 @@
 
 Most tests call ``tripod.cli.main([...])`` in-process (fast); one runs the installed console script
 in a subprocess. The ``--route paper`` and ``figures`` wiring is tested against stand-ins of
-``tripod.figures`` so that it does not depend on that module's numbers.
+the route and figure functions so that it does not depend on that module's numbers.
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from reference_models import ReferenceTripod, packaging_trajectory
 
 import tripod
 from tripod import cli
@@ -118,7 +119,7 @@ def test_forces_times_are_equally_spaced_from_zero_to_tau_inclusive():
 def test_forces_lengths_and_rates_at_the_ends_of_the_move(model):
     """At t = 0 and t = tau, l_i = |M - base_i| for the paper's end points, and dl/dt = 0 (rest).
 
-    Independent of the library: plain geometry from the SPEC's points and base triangle.
+    Independent of the library: plain geometry from the packaging move's end points and base triangle.
     """
     obj, _ = _forces_json(model, 3.2, 5)
     lengths = np.asarray(obj["l"])
@@ -155,8 +156,6 @@ def test_forces_json_reproduced_by_the_independent_lagrange_route(model):
     equations derived symbolically without Pinocchio (tests/reference_models.py): the forces
     agree to 1e-9 N (round-off of the two solves is ~1e-12 N on ~1e2 N) and, for ``full``, the
     servo torques to 1e-10 N m."""
-    from reference_models import ReferenceTripod, packaging_trajectory
-
     data, _ = _forces_json(model, 3.2, 33)
     params = Parameters()
     ref = ReferenceTripod(model, params)
@@ -181,7 +180,8 @@ def test_forces_warn_when_the_move_is_too_fast():
 
 @pytest.mark.parametrize("model", ["full", "reduced"])
 def test_forces_no_warning_at_the_default_duration(model):
-    """At tau = 3.2 s the move stays within the LA36 ratings (SPEC: peak rod speed ~151 mm/s)."""
+    """At tau = 3.2 s the move stays within the LA36 ratings (``docs/conventions.md`` section 2:
+    peak rod speed ~151 mm/s)."""
     obj, messages = _forces_json(model, 3.2, 65)
     assert messages == ()
     assert obj["warnings"] == []
@@ -253,12 +253,12 @@ def test_bad_arguments_exit_2_naming_the_argument(argv, name):
 
 
 # --------------------------------------------------------------------------------------------
-# --route paper / paper-printed and figures: wiring, against stand-ins of tripod.figures
+# --route paper / paper-printed and figures: wiring, against stand-ins of the route and figure modules
 # --------------------------------------------------------------------------------------------
 @pytest.fixture
 def fake_figures(monkeypatch):
-    """A stand-in ``tripod.figures`` module that records its calls."""
-    module = types.ModuleType("tripod.figures")
+    """Stand-ins of ``forces_along_move`` and ``make_figures`` in the CLI that record their calls."""
+    module = types.ModuleType("tripod.viz.figures")
     module.calls = []
     module.error = None  # an exception for forces_along_move to raise
 
@@ -280,7 +280,8 @@ def fake_figures(monkeypatch):
 
     module.forces_along_move = forces_along_move
     module.make_figures = make_figures
-    monkeypatch.setitem(sys.modules, "tripod.figures", module)
+    monkeypatch.setattr(cli, "forces_along_move", forces_along_move)
+    monkeypatch.setattr(cli, "make_figures", make_figures)
     return module
 
 

@@ -11,7 +11,7 @@ from tripod.parameters import PARAMETER_INFO, Parameters
 
 
 def test_v1_values_from_the_paper_and_spec():
-    """The defaults are SPEC section 2's numbers (SI)."""
+    """The defaults are docs/conventions.md section 2's numbers (SI)."""
     p = Parameters()
     assert (p.m_housing, p.m_rod, p.m4, p.I_k, p.I_r) == (2.7, 6.3, 0.5, 0.683, 1.027)
     assert (p.OA, p.OB, p.l0, p.l_max) == (0.30, 0.30, 0.85, pytest.approx(1.20))
@@ -23,7 +23,7 @@ def test_v1_values_from_the_paper_and_spec():
 
 
 def test_actuator_constants_match_ratings():
-    """r and s give 500 N at stall and 0.16 m/s no-load at 24 V (SPEC section 2), within the
+    """r and s give 500 N at stall and 0.16 m/s no-load at 24 V (docs/conventions.md section 2), within the
     rounding of r = 20.83 N/V (0.01 %)."""
     p = Parameters()
     assert p.r * p.u_max == pytest.approx(p.F_max, rel=2e-4)

@@ -1,4 +1,5 @@
-"""The tracking benchmark of SPEC section 6: episodes, controllers, scores and table rows.
+"""The tracking benchmark of ``docs/conventions.md`` section 6: episodes, controllers, scores and
+table rows.
 
 Shared by ``benchmarks/tracking.py`` and the RL evaluation, so that every controller, learned
 or not, is scored on the same episodes by the same function.
@@ -7,14 +8,14 @@ Conditions (:data:`CONDITIONS`, plus ``"all"`` = the three mismatches at once):
 
 * ``"nominal"``: the plant has the nominal parameters (m_w = 2 kg), exact sensors;
 * ``"payload"``: m_w ~ U[0, 5] kg (the controllers assume 2 kg; the payload inertia scales with
-  the mass, :func:`tripod.simulation.plant_parameters`);
+  the mass, :func:`tripod.sim.plant_parameters`);
 * ``"friction"``: the rods' xi scaled by U[0.5, 1.5];
 * ``"noise"``: potentiometer noise of 0.1 mm standard deviation on l_i (and the implied
-  sqrt(2) 0.1 mm / 10 ms = 14 mm/s on dl_i/dt, :data:`tripod.simulation.RATE_NOISE_WINDOW`).
+  sqrt(2) 0.1 mm / 10 ms = 14 mm/s on dl_i/dt, :data:`tripod.sim.RATE_NOISE_WINDOW`).
 
 :func:`episodes` draws the :class:`EpisodeSpec` list from ``numpy.random.default_rng``
 seeded by (seed, condition): the same list for every controller, and ``episodes(c, n)`` is a
-prefix of ``episodes(c, n + 1)``. :func:`score` turns a :class:`~tripod.simulation.SimulationLog`
+prefix of ``episodes(c, n + 1)``. :func:`score` turns a :class:`~tripod.sim.SimulationLog`
 into the per-episode numbers, :func:`aggregate` a list of them into one table row with the
 keys :data:`ROW_KEYS`.
 """
@@ -28,20 +29,17 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import ParameterError, TripodError
-from .parameters import Parameters
-from .simulation import Plant, SimulationLog, run_episode
-from .trajectories import (
+from tripod.control import CompensatingController, FeedforwardController, PDController
+from tripod.exceptions import ParameterError, TripodError
+from tripod.parameters import Parameters
+from tripod.sim import Plant, SimulationLog, run_episode
+from tripod.trajectories import (
     GripperReorientation,
-    HorizontalInclinedLine,
-    HorizontalLine,
     HorizontalPlaneCurve,
-    InclinedLine,
+    Line,
     PackagingParabola,
-    PointToPoint,
     SpatialCurve,
     Trajectory,
-    VerticalLine,
     VerticalPlaneCurve,
 )
 
@@ -68,7 +66,7 @@ __all__ = [
     "spec_dict",
 ]
 
-#: The conditions of SPEC section 6.
+#: The conditions of ``docs/conventions.md`` section 6.
 CONDITIONS = ("nominal", "payload", "friction", "noise")
 #: :data:`CONDITIONS` and ``"all"``: payload, friction and noise drawn together.
 ALL_CONDITIONS = CONDITIONS + ("all",)
@@ -83,7 +81,7 @@ PAYLOAD_RANGE = (0.0, 5.0)
 FRICTION_RANGE = (0.5, 1.5)
 #: Length-sensor noise of the ``"noise"`` condition, m.
 NOISE_STD = 1e-4
-#: The payload the controllers assume, kg (SPEC section 2).
+#: The payload the controllers assume, kg (``docs/conventions.md`` section 2).
 NOMINAL_PAYLOAD = 2.0
 #: Regression bound on the compensating controller's (full model) nominal RMS error of E, mm.
 #: Measured 0.00254 mm (deterministic: the nominal episode has no random input; it agrees to
@@ -158,8 +156,6 @@ def make_controller(name: str, params: Parameters | None = None, *, control_dt: 
     Raises:
         ParameterError: unknown name.
     """
-    from .controllers import CompensatingController, FeedforwardController, PDController
-
     factories: dict[str, Callable[[], Any]] = {
         "compensating-full": lambda: CompensatingController("full", params, control_dt=control_dt),
         "compensating-reduced": lambda: CompensatingController("reduced", params,
@@ -301,20 +297,20 @@ def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
 
 
 def motions(params: Parameters | None = None) -> dict[str, Trajectory]:
-    """One instance of each of the ten motion classes (SPEC section 4), inside the workspace
-    and the LA36 ratings (checked by ``tests/test_benchmarking.py``)."""
+    """One instance of each of the ten motion classes (``docs/conventions.md`` section 4), inside
+    the workspace and the LA36 ratings (checked by ``tests/test_benchmarking.py``)."""
     p = params if params is not None else Parameters()
     start = (p.x0, p.y0, p.z0)
     return {
         "packaging": PackagingParabola.from_params(p),
-        "point_to_point": PointToPoint(start=start, end=(-0.05, 0.0, 1.0), duration=2.0),
-        "vertical_line": VerticalLine(start=(0.0, 0.05, 0.90), dz=0.15, duration=2.0),
-        "inclined_line": InclinedLine(start=(-0.05, 0.0, 1.05), length=0.15, elevation=0.5,
+        "point_to_point": Line.point_to_point(start=start, end=(-0.05, 0.0, 1.0), duration=2.0),
+        "vertical_line": Line.vertical(start=(0.0, 0.05, 0.90), dz=0.15, duration=2.0),
+        "inclined_line": Line.inclined(start=(-0.05, 0.0, 1.05), length=0.15, elevation=0.5,
                                       azimuth=0.7, duration=2.0),
         "vertical_plane_curve": VerticalPlaneCurve(z_of=[0.95, 0.2, -1.0], h_start=-0.1,
                                                    h_end=0.1, origin=(0.0, 0.05), duration=2.0),
-        "horizontal_line": HorizontalLine(start=(-0.1, 0.05, 0.95), distance=0.2, duration=2.0),
-        "horizontal_inclined_line": HorizontalInclinedLine(start=(-0.05, -0.05, 1.0),
+        "horizontal_line": Line.horizontal(start=(-0.1, 0.05, 0.95), distance=0.2, duration=2.0),
+        "horizontal_inclined_line": Line.horizontal_inclined(start=(-0.05, -0.05, 1.0),
                                                            length=0.15, heading=0.8,
                                                            duration=2.0),
         "horizontal_plane_curve": HorizontalPlaneCurve(

@@ -8,8 +8,8 @@ Subcommands::
     tripod params  [--markdown]
     tripod control --out DIR [--controllers NAME ...]
 
-``tripod forces`` samples the packaging move of ``SPEC.md`` section 4 (the paper's example: a
-parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
+``tripod forces`` samples the packaging move of ``docs/conventions.md`` section 4 (the paper's
+example: a parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
 tau inclusive and prints the leg lengths l_i, the rod speeds dl_i/dt, the actuator forces F_i
 and, for the ``full`` model, the gripper servo torques (psi, alpha, beta). The table is in mm,
 mm/s, N and N m; ``--json`` prints one JSON object in SI units (s, m, m/s, N, N m). When a rod
@@ -18,10 +18,10 @@ speed or force exceeds the LA36 ratings (``Parameters.v_max``, ``Parameters.F_ma
 
 ``--route pinocchio`` (the default) uses the Pinocchio model (:class:`tripod.Tripod`); ``paper``
 and ``paper-printed`` use the paper's formulas, as corrected and as printed
-(:func:`tripod.figures.forces_along_move`).
+(:func:`tripod.paper.routes.forces_along_move`).
 
 ``tripod control`` runs the controllers of ``tripod.benchmarking.CONTROLLERS`` on the packaging
-move (nominal full plant, 1 kHz; ``tripod.simulation``) and writes, for each, the tracking error
+move (nominal full plant, 1 kHz; ``tripod.sim``) and writes, for each, the tracking error
 of E, the rod forces and the voltages against time as a PNG in DIR, plus a comparison of the
 errors; it prints the benchmark row of each (``docs/tracking.md``).
 
@@ -40,17 +40,20 @@ import math
 import sys
 import warnings
 from collections.abc import Iterator, Sequence
+from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .exceptions import ActuatorLimitWarning, TripodError
-from .parameters import PARAMETER_INFO, Parameters
+from tripod.benchmarking import CONTROLLERS, markdown_table
+from tripod.exceptions import ActuatorLimitWarning, TripodError
+from tripod.paper.routes import ROUTES, forces_along_move
+from tripod.parameters import PARAMETER_INFO, Parameters
+from tripod.viz.figures import make_figures
 
 __all__ = ["main", "build_parser", "compute_forces", "limit_violations", "parameter_table"]
 
-ROUTES = ("pinocchio", "paper", "paper-printed")
 MODELS = ("full", "reduced")
 #: Largest accepted ``--samples`` (a guard against typos such as 1e9).
 MAX_SAMPLES = 100_000
@@ -96,8 +99,7 @@ def _samples_arg(text: str) -> int:
 # --------------------------------------------------------------------------------------------
 def _forces(params: Parameters, variant: str, t: np.ndarray, route: str) -> dict[str, Any]:
     """Lengths, rates, forces and servo torques along the move by ``route``
-    (:func:`tripod.figures.forces_along_move`: the Pinocchio model or the paper's formulas)."""
-    from .figures import forces_along_move
+    (:func:`tripod.paper.routes.forces_along_move`: the Pinocchio model or the paper's formulas)."""
 
     out = forces_along_move(params, t, route=route, variant=variant)
     missing = [key for key in ("l", "ldot", "F") if key not in out]
@@ -116,7 +118,7 @@ def compute_forces(
     """The data printed by ``tripod forces``, as numpy arrays (SI units).
 
     Args:
-        model: ``"full"`` or ``"reduced"`` (SPEC section 3).
+        model: ``"full"`` or ``"reduced"`` (``docs/conventions.md`` section 3).
         tau: Duration of the move, s; ``None`` keeps ``params.tau``.
         samples: Number of equally spaced times from 0 to tau inclusive (>= 2).
         route: ``"pinocchio"``, ``"paper"`` or ``"paper-printed"``.
@@ -187,8 +189,8 @@ def _forces_table(result: dict[str, Any], model: str, route: str) -> str:
         cols += [f"T_{name} [N m]" for name in SERVO_NAMES]
     widths = [max(len(c), 9) for c in cols]
     lines = [
-        f"packaging move (SPEC section 4): model {model}, route {route}, tau = {params.tau:g} s, "
-        f"{n} samples",
+        f"packaging move (docs/conventions.md section 4): model {model}, route {route}, "
+        f"tau = {params.tau:g} s, {n} samples",
         f"M from ({params.x0 * 1e3:g}, {params.y0 * 1e3:g}, {params.z0 * 1e3:g}) mm "
         f"to ({params.xk * 1e3:g}, {params.y0 * 1e3:g}, {params.zk * 1e3:g}) mm, z down",
         "  ".join(c.rjust(w) for c, w in zip(cols, widths, strict=True)),
@@ -265,8 +267,6 @@ def _cmd_forces(args: argparse.Namespace) -> int:
 # figures
 # --------------------------------------------------------------------------------------------
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from .figures import make_figures
-
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = make_figures(out_dir)
@@ -305,7 +305,7 @@ def parameter_table(markdown: bool = False, params: Parameters | None = None) ->
         lines.append("  ".join(cells).rstrip())
     n_paper = sum(1 for r in rows if r[3] == "paper")
     lines.append(f"{n_paper} from the paper, {len(rows) - n_paper} project assumptions "
-                 "(SPEC section 2)")
+                 "(docs/conventions.md section 2)")
     return "\n".join(lines)
 
 
@@ -318,8 +318,8 @@ def _cmd_params(args: argparse.Namespace) -> int:
 # closed-loop control demo
 # --------------------------------------------------------------------------------------------
 def _cmd_control(args: argparse.Namespace) -> int:
-    from .benchmarking import markdown_table
-    from .plots import control_demo
+    # lazy: pyplot costs 0.3 s of start-up that the other subcommands do not need
+    from tripod.viz.control_plots import control_demo  # noqa: PLC0415
 
     paths, rows = control_demo(Path(args.out), args.controllers)
     print(markdown_table(rows))
@@ -334,8 +334,6 @@ def _cmd_control(args: argparse.Namespace) -> int:
 # --------------------------------------------------------------------------------------------
 def _version() -> str:
     try:
-        from importlib.metadata import version
-
         return version("tripod")
     except Exception:  # not installed (run from a checkout)
         return "unknown"
@@ -355,11 +353,11 @@ def build_parser() -> argparse.ArgumentParser:
         "forces",
         help="actuator forces along the packaging move",
         description="Lengths, rod speeds, actuator forces (and, for the full model, servo "
-        "torques) along the packaging move of SPEC section 4, at N equally spaced times from 0 "
-        "to tau inclusive. Warns on stderr when a rod speed or force exceeds the LA36 ratings.",
+        "torques) along the packaging move of docs/conventions.md section 4, at N equally spaced "
+        "times from 0 to tau inclusive. Warns on stderr when a rod speed or force exceeds the LA36 ratings.",
     )
     p.add_argument("--model", choices=MODELS, default="full",
-                   help="model variant of SPEC section 3 (default: %(default)s)")
+                   help="model variant of docs/conventions.md section 3 (default: %(default)s)")
     p.add_argument("--tau", type=_tau_arg, default=default_tau, metavar="SECONDS",
                    help="duration of the move, s (default: %(default)s)")
     p.add_argument("--samples", type=_samples_arg, default=33, metavar="N",
@@ -372,17 +370,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_forces)
 
     p = sub.add_parser("figures", help="write the project's figures",
-                       description="Write the project's figures (tripod.figures.make_figures).")
+                       description="Write the project's figures (tripod.viz.figures.make_figures).")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory")
     p.set_defaults(func=_cmd_figures)
 
     p = sub.add_parser("params", help="the default parameter set v1",
-                       description="The default parameters (SPEC section 2) with units and "
+                       description="The default parameters (docs/conventions.md section 2) with units "
+                       "and "
                        "source: 'paper' or 'assumption' (not given by the paper).")
     p.add_argument("--markdown", action="store_true", help="a Markdown table (for the README)")
     p.set_defaults(func=_cmd_params)
-
-    from .benchmarking import CONTROLLERS
 
     p = sub.add_parser("control", help="closed-loop runs of the controllers, with figures",
                        description="Run the controllers on the packaging move (nominal full "

@@ -15,6 +15,8 @@ __all__ = [
     "JointLimitError",
     "SingularPoseError",
     "LoopSpecificationError",
+    "InconsistentMotionError",
+    "PlantStoppedError",
     "ActuatorLimitWarning",
     "NearSingularWarning",
 ]
@@ -72,6 +74,15 @@ class SingularPoseError(TripodError, ValueError):
 
 class LoopSpecificationError(TripodError, ValueError):
     """A ``<loop>`` or ``<coupling>`` element of a URDF is malformed or names a missing link/joint."""
+
+
+class InconsistentMotionError(TripodError, ValueError):
+    """A motion (q, v, a) passed to inverse dynamics violates J a + gamma = 0."""
+
+
+class PlantStoppedError(TripodError, RuntimeError):
+    """:meth:`tripod.sim.Plant.step` was called after an event stopped the plant (call ``reset``
+    first)."""
 
 
 class ActuatorLimitWarning(UserWarning):

@@ -1,4 +1,4 @@
-"""The tripod's physical parameters: the default set v1 of ``../shared/SPEC.md`` section 2.
+"""The tripod's physical parameters: the default set v1 of ``docs/conventions.md`` section 2.
 
 All values are SI (m, kg, kg m^2, s, N, V, rad). Every field records whether it comes from the paper
 or is a project assumption (the paper does not give it), so that reports can say which is which.
@@ -18,7 +18,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from .exceptions import ParameterError
+from tripod.exceptions import ParameterError
 
 __all__ = ["Parameters", "PARAMETER_INFO", "ParameterInfo"]
 
@@ -50,7 +50,8 @@ def _p(default: float, unit: str, source: str, description: str, low: float = 0.
 
 @dataclass(frozen=True)
 class Parameters:
-    """Physical parameters of the tripod (SPEC v1 defaults). Immutable; use :meth:`replace`.
+    """Physical parameters of the tripod (the v1 defaults, ``docs/conventions.md`` section 2).
+    Immutable; use :meth:`replace`.
 
     Leg ``i`` = 1, 2, 3 sits at base point A, B, C. The legs are identical.
     """

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <!--
-  Planar parallelogram four-bar for the loader tests (tests/test_loader.py).
+  Planar parallelogram four-bar for the loader tests (tests/closed_chain/).
 
   All joints are revolute about y; the mechanism moves in the x-z plane and hangs under gravity
   (Pinocchio's default gravity, -9.81 m/s^2 along z).

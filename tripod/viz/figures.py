@@ -1,0 +1,227 @@
+"""The paper's figures, reproduced: Fig. 4 (F_i), Fig. 5 (T_psi), voltages and lengths.
+
+Each figure draws, on the same axes, the paper's route with the formulas as printed, the same
+route corrected (:mod:`tripod.paper`) and the Pinocchio model (:class:`tripod.Tripod`), along
+the packaging move (7) of the parameter set, so that any disagreement is visible. Two more
+figures show the programmed Cardan angles and the numerics of Cramer's rule (15).
+
+Example:
+    >>> from pathlib import Path
+    >>> from tripod.viz.figures import make_figures
+    >>> paths = make_figures(Path("docs/figures"))      # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tripod.model.robot import Tripod
+from tripod.paper.control import along_move, voltages
+from tripod.paper.cramer import cramer_study
+from tripod.paper.geometry import programmed_angles
+from tripod.paper.routes import forces_along_move
+from tripod.parameters import Parameters
+from tripod.trajectories import PackagingParabola
+
+__all__ = ["FIGURES", "make_figures"]
+
+#: File names written by :func:`make_figures`, in order.
+FIGURES = ("fig4_forces.png", "fig5_T_psi.png", "voltages.png", "lengths.png",
+           "programmed_angles.png", "cramer.png")
+
+_SAMPLES = 161
+_STYLE = {
+    "paper-printed": {"ls": "--", "lw": 1.4, "label": "paper, as printed"},
+    "paper": {"ls": "-", "lw": 2.0, "label": "paper, corrected"},
+    "pinocchio": {"ls": "none", "marker": "o", "ms": 4, "mfc": "none", "markevery": 8,
+                  "label": "Pinocchio"},
+}
+_LEG_COLORS = ("C0", "C1", "C2")
+
+
+def _plot_legs(ax, data: dict[str, dict[str, Any]], key: str, symbol: str) -> None:
+    for route, d in data.items():
+        style = dict(_STYLE[route])
+        label = style.pop("label")
+        for i in range(3):
+            y = d[key][:, i]
+            ax.plot(d["t"], y, color=_LEG_COLORS[i], label=f"{symbol}_{i + 1}, {label}", **style)
+    ax.grid(True, alpha=0.3)
+    ax.set_xlabel("t, s")
+    ax.legend(fontsize=7, ncol=3)
+
+
+def _pinocchio_angles(params: Parameters, t: np.ndarray) -> np.ndarray:
+    """delta_1..3, phi_1..3 (N, 6), rad, of the Pinocchio model's inverse kinematics along the
+    move (independent of the paper's programmed-angle formulas)."""
+    robot = Tripod("reduced", params=params)
+    P = PackagingParabola.from_params(params).sample_many(t)[0]
+    return np.array([robot.to_paper(robot.inverse_kinematics(p))[0:6] for p in P])
+
+
+def _route_data(params: Parameters, t: np.ndarray) -> tuple[dict[str, dict[str, Any]],
+                                                            dict[str, dict[str, Any]]]:
+    """The three routes along the move, reduced and full variants, voltages (21) added."""
+    red = {"paper-printed": along_move(params, t, printed=True),
+           "paper": along_move(params, t, printed=False),
+           "pinocchio": forces_along_move(params, t, "pinocchio", "reduced")}
+    full = {"paper-printed": along_move(params, t, printed=True, variant="full"),
+            "paper": along_move(params, t, printed=False, variant="full"),
+            "pinocchio": forces_along_move(params, t, "pinocchio", "full")}
+    for d in list(red.values()) + list(full.values()):
+        d["u"] = voltages(params, d["F"], d["ldot"])
+    return red, full
+
+
+def _save(plt: Any, fig: Any, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _forces_figure(plt: Any, t: np.ndarray, red: dict[str, dict[str, Any]],
+                   full: dict[str, dict[str, Any]]) -> Any:
+    """Fig. 4: the actuator forces, reduced model (three routes) and Pinocchio's full model."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "F", "F")
+    for i in range(3):
+        ax.plot(t, full["pinocchio"]["F"][:, i], color=_LEG_COLORS[i], ls=":", lw=1.0,
+                label=f"F_{i + 1}, Pinocchio full" if i == 0 else None)
+    ax.set_ylabel("F_i, N (> 0 lengthens)")
+    ax.set_title("Fig. 4: actuator forces along the packaging move (reduced model)")
+    ax.legend(fontsize=7, ncol=3)
+    return fig
+
+
+def _servo_torque_figure(plt: Any, t: np.ndarray, full: dict[str, dict[str, Any]]) -> Any:
+    """Fig. 5: the servo torque T_psi of the full model, three routes."""
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for route, d in full.items():
+        style = dict(_STYLE[route])
+        label = style.pop("label")
+        ax.plot(t, d["servo_torques"][:, 0], color="C3", label=f"T_psi, {label}", **style)
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("T_psi, N m")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 5: servo torque T_psi (full model, gripper held)")
+    return fig
+
+
+def _voltages_figure(plt: Any, params: Parameters, red: dict[str, dict[str, Any]]) -> Any:
+    """The voltages (21) of the reduced model, three routes, with the supply limits."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "u", "u")
+    ax.axhline(params.u_max, color="k", lw=0.8)
+    ax.axhline(-params.u_max, color="k", lw=0.8)
+    ax.set_ylabel("u_i, V")
+    ax.set_title(f"Voltages (21), r = {params.r} N/V, s = {params.s} N s/m (limit +-"
+                 f"{params.u_max:g} V)")
+    return fig
+
+
+def _lengths_figure(plt: Any, red: dict[str, dict[str, Any]]) -> Any:
+    """The leg lengths (2) and Pinocchio's."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    _plot_legs(ax, red, "l", "l")
+    ax.set_ylabel("l_i, m")
+    ax.set_title("Leg lengths: (2) (printed = corrected) and Pinocchio")
+    return fig
+
+
+def _programmed_angles_figure(plt: Any, params: Parameters, t: np.ndarray,
+                              red: dict[str, dict[str, Any]]) -> Any:
+    """delta_i and phi_i: the printed and corrected programmed angles and Pinocchio's IK."""
+    ang = {"paper-printed": np.array([programmed_angles(params, li, printed=True)
+                                      for li in red["paper"]["l"]]),
+           "paper": np.array([programmed_angles(params, li, printed=False)
+                              for li in red["paper"]["l"]]),
+           "pinocchio": _pinocchio_angles(params, t)}
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for j, (ax, name) in enumerate(zip(axes, ("delta", "phi"), strict=True)):
+        for route, a in ang.items():
+            style = dict(_STYLE[route])
+            label = style.pop("label")
+            for i in range(3):
+                ax.plot(t, np.degrees(a[:, 3 * j + i]), color=_LEG_COLORS[i],
+                        label=f"{name}_{i + 1}, {label}", **style)
+        ax.set_xlabel("t, s")
+        ax.set_ylabel(f"{name}_i, deg")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=6, ncol=3)
+    axes[0].set_title("delta_i: the printed formulas have the opposite sign")
+    axes[1].set_title("phi_i: the printed formulas are undefined (|arg| > 1)")
+    return fig
+
+
+def _cramer_figure(plt: Any, params: Parameters, t: np.ndarray,
+                   red: dict[str, dict[str, Any]]) -> Any:
+    """(15): cond(A) and D along the move; Cramer and LU errors towards a singularity."""
+    study = cramer_study(params, heights=np.logspace(np.log10(0.9), -8, 25))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax = axes[0]
+    ax.plot(t, red["paper"]["cond"], color="C0", label="cond(A)")
+    ax.set_xlabel("t, s")
+    ax.set_ylabel("cond(A)")
+    ax2 = ax.twinx()
+    ax2.plot(t, red["paper"]["det"], color="C1", ls="--", label="D = det A")
+    ax2.set_ylabel("D")
+    ax.set_title("(15) along the move")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    ax2.legend(loc="upper right", fontsize=8)
+    ax = axes[1]
+    eps = np.finfo(float).eps
+    ax.loglog(study["cond"], np.maximum(study["cramer"], eps / 10), "o-", label="Cramer (15)")
+    ax.loglog(study["cond"], np.maximum(study["lu"], eps / 10), "s-", label="LU")
+    ax.loglog(study["cond"], study["cond"] * eps, "k:", lw=1.0, label="cond(A) * eps")
+    ax.set_xlabel("cond(A) (M towards the base plane, z_M from 0.9 m to 1e-8 m)")
+    ax.set_ylabel("relative error vs exact")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Cramer's rule loses digits near a singularity")
+    return fig
+
+
+def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[Path]:
+    """Write the figures as PNG into ``out_dir`` (created if missing).
+
+    Files (:data:`FIGURES`): ``fig4_forces.png`` (F_1..3 against t, the reduced model as in the
+    paper, plus Pinocchio's full model), ``fig5_T_psi.png`` (T_psi: (13) as printed, corrected,
+    Pinocchio's full model), ``voltages.png`` (u_i of (21)), ``lengths.png`` (l_i of (2) and
+    Pinocchio's), ``programmed_angles.png`` (delta_i, phi_i: printed, corrected, Pinocchio) and
+    ``cramer.png`` (cond(A) and D along the move; Cramer vs LU errors towards a singularity).
+
+    Args:
+        out_dir: Output directory.
+        params: Parameter set (v1 when ``None``).
+
+    Returns:
+        The written paths, in the order of :data:`FIGURES`.
+    """
+    # matplotlib is imported here, not at the top: the file-writing Agg backend must be selected
+    # before pyplot is imported, and ``import tripod`` must not import matplotlib.
+    import matplotlib  # noqa: PLC0415 -- backend selection before pyplot (see above)
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415 -- after the backend selection
+
+    params = params if params is not None else Parameters()
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = np.linspace(0.0, params.tau, _SAMPLES)
+    red, full = _route_data(params, t)
+    figures = (
+        lambda: _forces_figure(plt, t, red, full),
+        lambda: _servo_torque_figure(plt, t, full),
+        lambda: _voltages_figure(plt, params, red),
+        lambda: _lengths_figure(plt, red),
+        lambda: _programmed_angles_figure(plt, params, t, red),
+        lambda: _cramer_figure(plt, params, t, red),
+    )
+    return [_save(plt, build(), out_dir / name)
+            for name, build in zip(FIGURES, figures, strict=True)]
