@@ -19,11 +19,14 @@ import numpy as np
 from gymnasium import spaces
 
 from tripod.control import CompensatingController
-from tripod.exceptions import NonFiniteInputError, TripodError
+from tripod.control.compensating_batch import BatchCompensatingController
+from tripod.exceptions import NonFiniteInputError, TripodError, WorkspaceError
+from tripod.model import compiled
+from tripod.model import kinematics as kin
 from tripod.model.robot import Tripod
 from tripod.model.servo import ServoModel
 from tripod.parameters import Parameters
-from tripod.sim import Plant
+from tripod.sim import BACKENDS, Plant
 from tripod.trajectories import PackagingParabola
 from tripod.trajectories.reference import reference_samples
 from tripod.viz.renderer import TripodRenderer
@@ -184,6 +187,7 @@ class PackagingEnv(gym.Env):
     | `render_mode`         | **str \| None** | `None`       | `"rgb_array"` or `"human"`               |
     | `width`               | **int**         | `480`        | frame width, px                          |
     | `height`              | **int**         | `480`        | frame height, px                         |
+    | `plant_backend`       | **str**         | `"auto"`     | `Plant` backend: auto, compiled, python  |
 
     Without randomisation the payload is 2 kg and the friction nominal. Every random draw comes
     from `self.np_random` (seeded by `reset(seed=...)`). `reset(options=...)` fixes the episode:
@@ -194,7 +198,9 @@ class PackagingEnv(gym.Env):
 
     ## Version History
     * v0: Initial version (full plant, voltage and residual modes, randomisation of
-      `docs/conventions.md` section 6).
+      `docs/conventions.md` section 6). Since tripod 0.2 the plant runs on the compiled backend
+      by default (`plant_backend`): the same physics, equal to the Python plant to round-off
+      (`docs/compiled_plant.md`); spaces, rewards and dynamics are unchanged.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["human", "rgb_array"], "render_fps": 25}
@@ -218,7 +224,11 @@ class PackagingEnv(gym.Env):
         render_mode: str | None = None,
         width: int = 480,
         height: int = 480,
+        plant_backend: str = "auto",
     ) -> None:
+        if plant_backend not in BACKENDS:
+            raise ValueError(f"plant_backend must be one of {BACKENDS}, got {plant_backend!r}")
+        self.plant_backend = plant_backend
         if action_mode not in ACTION_MODES:
             raise ValueError(f"action_mode must be one of {ACTION_MODES}, got {action_mode!r}")
         n_sub = control_dt / physics_dt
@@ -264,6 +274,7 @@ class PackagingEnv(gym.Env):
 
         self.plant = None
         self.controller = None
+        self._compiled_controller = None
         self.episode: EpisodeOptions | None = None
         self._k = 0
         self._prev_action = np.zeros(3)
@@ -316,7 +327,7 @@ class PackagingEnv(gym.Env):
         self.episode = ep = self._draw_episode(options)
         self.plant = Plant(dt=self.physics_dt, sensor_noise_std=ep.noise_std,
                            payload_mass=ep.payload_mass, friction_scale=ep.friction_scale,
-                           seed=ep.seed)
+                           seed=ep.seed, backend=self.plant_backend)
         q0, v0 = self._initial_state()
         self.plant.reset(q0, v0, seed=ep.seed)
         if self.action_mode == "residual":
@@ -398,11 +409,29 @@ class PackagingEnv(gym.Env):
         if self.action_mode == "voltage":
             u = self.u_max * a
         else:
-            cmd = self.compensating_controller()(k * self.control_dt, l_meas, dl_meas)
-            u = np.asarray(cmd.voltages, float)[:3] + self.residual_scale * a
-            if cmd.servo_targets is not None:
-                servo = np.asarray(cmd.servo_targets, float)
+            base, servo = self._base_command(k, l_meas, dl_meas)
+            u = base + self.residual_scale * a
         return np.clip(u, -self.u_max, self.u_max), servo
+
+    def _base_command(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """The compensating controller's voltages and servo targets: compiled
+        (:class:`tripod.control.compensating_batch.BatchCompensatingController`, equal to the Python one to
+        ~1e-14 V) when the plant is, else :meth:`compensating_controller`."""
+        if self._compiled_controller is None and self.plant_backend != "python" and (
+                compiled.extension() is not None):
+            self._compiled_controller = BatchCompensatingController(
+                self.trajectory, control_dt=self.control_dt)
+        if self._compiled_controller is not None:
+            kin.as_finite_vector(l_meas, "l_meas", 3)
+            kin.as_finite_vector(dl_meas, "dl_meas", 3)
+            u, targets, ok = self._compiled_controller(np.array([k]), l_meas[None], dl_meas[None])
+            if not ok[0]:
+                raise WorkspaceError(f"the readings l = {np.asarray(l_meas).tolist()} m have no "
+                                     "regular pose of the tripod")
+            return u[0], targets[0]
+        cmd = self.compensating_controller()(k * self.control_dt, l_meas, dl_meas)
+        return np.asarray(cmd.voltages, float)[:3], np.asarray(cmd.servo_targets, float)
 
     def servo_targets(self, k: int) -> np.ndarray:
         """Servo targets (psi, alpha, beta) at control step ``k``, rad: the programmed angles
@@ -443,10 +472,9 @@ class PackagingEnv(gym.Env):
         except _STEP_ERRORS as exc:
             return np.zeros(3), f"controller: {type(exc).__name__}: {exc}"
         try:
-            for j in range(self.n_substeps):
-                event = self.plant.step(u, servo if j == 0 else None)  # targets held
-                if event is not None:
-                    return u, f"event: {event.kind}"
+            event = self.plant.step_period(u, servo, self.n_substeps)  # u and targets held
+            if event is not None:
+                return u, f"event: {event.kind}"
         except _STEP_ERRORS as exc:
             return u, f"plant: {type(exc).__name__}: {exc}"
         return u, None

@@ -315,11 +315,12 @@ def record_rollouts(path: Path = ROLLOUTS_PATH) -> None:
 
 @pytest.mark.parametrize("case", sorted(ROLLOUT_CASES))
 def test_seeded_rollout_matches_recording(case):
-    """A seeded rollout equals the one recorded before the restructure bit for bit: episode
-    draws, observations (float32), actions, rewards, termination flags and every info entry
-    (same keys, same order, same values)."""
+    """A seeded rollout on the Python plant equals the one recorded before the restructure bit
+    for bit: episode draws, observations (float32), actions, rewards, termination flags and
+    every info entry (same keys, same order, same values)."""
     ref = json.loads(ROLLOUTS_PATH.read_text())[case]
-    got = json.loads(json.dumps(_record_rollout(**ROLLOUT_CASES[case])))
+    kwargs = {**ROLLOUT_CASES[case]["kwargs"], "plant_backend": "python"}
+    got = json.loads(json.dumps(_record_rollout(**{**ROLLOUT_CASES[case], "kwargs": kwargs})))
     assert got["episode_options"] == ref["episode_options"]
     assert len(got["reward"]) == len(ref["reward"])
     np.testing.assert_array_equal(np.array(got["obs"], np.float32), np.array(ref["obs"], np.float32))
@@ -330,3 +331,19 @@ def test_seeded_rollout_matches_recording(case):
     for g, r in zip(got["info"], ref["info"], strict=True):
         assert list(g) == list(r)
         assert g == r
+
+
+@pytest.mark.parametrize("case", sorted(ROLLOUT_CASES))
+def test_compiled_plant_rollout_matches_recording(case):
+    """The same rollout on the default, compiled plant: the same episode, actions, flags and
+    termination, rewards within 1e-9 and observations within 1e-6 (float32 entries of order 1:
+    the plants differ by round-off, ~1e-14 m, amplified by the observation scales)."""
+    ref = json.loads(ROLLOUTS_PATH.read_text())[case]
+    got = json.loads(json.dumps(_record_rollout(**ROLLOUT_CASES[case])))
+    assert got["episode_options"] == ref["episode_options"]
+    assert got["terminated"] == ref["terminated"] and got["truncated"] == ref["truncated"]
+    np.testing.assert_array_equal(np.array(got["actions"], np.float32),
+                                  np.array(ref["actions"], np.float32))
+    np.testing.assert_allclose(np.array(got["obs"]), np.array(ref["obs"]), rtol=0, atol=1e-6)
+    np.testing.assert_allclose(got["reward"], ref["reward"], rtol=0, atol=1e-9)
+    assert [i["termination"] for i in got["info"]] == [i["termination"] for i in ref["info"]]

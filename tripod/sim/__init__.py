@@ -5,20 +5,25 @@
 :class:`SimulationLog`.
 """
 
+from tripod.sim.batch import BatchPlant, PlantRowFactory
+from tripod.sim.conditions import plant_parameters
 from tripod.sim.episode import SimulationLog, run_episode
 from tripod.sim.events import EVENT_KINDS, PlantEvent
 from tripod.sim.plant import (
+    BACKENDS,
     CONSTRAINT_EVENT_TOLERANCE,
     DEFAULT_BAUMGARTE,
     INTEGRATORS,
     RATE_NOISE_WINDOW,
     STABILISATIONS,
     Plant,
-    plant_parameters,
 )
 
 __all__ = [
     "Plant",
+    "BACKENDS",
+    "BatchPlant",
+    "PlantRowFactory",
     "plant_parameters",
     "PlantEvent",
     "EVENT_KINDS",

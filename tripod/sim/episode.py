@@ -154,7 +154,7 @@ def run_episode(plant: Plant, controller: Controller, trajectory: Trajectory, *,
         u = rec.command(k, plant, cmd)
         if k == times.size - 1:
             break
-        ev = _hold(plant, u, cmd.servo_targets, sub)
+        ev = plant.step_period(u, cmd.servo_targets, sub)
         if ev is not None:
             events.append(ev)
             last = k + 1
@@ -205,15 +205,6 @@ def _start_state(plant: Plant, trajectory: Trajectory, ref) -> tuple[np.ndarray,
     else:
         q0, v0, _ = robot.state_from_point(ref.p[0], np.zeros(3), np.zeros(3))
     return q0, np.zeros_like(v0)
-
-
-def _hold(plant: Plant, u: np.ndarray, servo_targets, sub: int) -> PlantEvent | None:
-    """Step the plant ``sub`` times with the command held; the event that stopped it, if any."""
-    for j in range(sub):
-        ev = plant.step(u, servo_targets if j == 0 else None)
-        if ev is not None:
-            return ev
-    return None
 
 
 class _Recorder:

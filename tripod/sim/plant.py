@@ -36,19 +36,24 @@ Example:
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
 from tripod.closed_chain.integrators import rk4_step, semi_implicit_euler_step
 from tripod.exceptions import JointLimitError, ParameterError, PlantStoppedError, SingularPoseError
+from tripod.model import compiled
 from tripod.model import kinematics as kin
 from tripod.model.polar import PolarForwardDynamics
 from tripod.model.robot import Tripod
 from tripod.model.servo import ServoModel
-from tripod.parameters import Parameters
+from tripod.sim import events as ev
+from tripod.sim.batch import BatchPlant
+from tripod.sim.conditions import plant_parameters
 from tripod.sim.events import PlantEvent
 
 __all__ = [
+    "BACKENDS",
     "INTEGRATORS",
     "STABILISATIONS",
     "DEFAULT_BAUMGARTE",
@@ -58,6 +63,9 @@ __all__ = [
     "plant_parameters",
 ]
 
+#: Backends of :class:`Plant`: the compiled extension where it can run the configuration
+#: ("auto", the default), the compiled one or an error ("compiled"), the Python reference.
+BACKENDS = ("auto", "compiled", "python")
 #: Fixed-step integrators accepted by :class:`Plant` (:mod:`tripod.closed_chain.integrators`).
 INTEGRATORS = ("rk4", "semi-implicit-euler")
 #: Constraint stabilisation schemes accepted by :class:`Plant`.
@@ -71,33 +79,6 @@ RATE_NOISE_WINDOW = 0.01
 #: A loop residual above this (m) ends the run with a ``"constraint"`` event: the integration
 #: has broken down (the measured drift is 11 orders of magnitude smaller, ``docs/tracking.md``).
 CONSTRAINT_EVENT_TOLERANCE = 1e-3
-
-
-def plant_parameters(base: Parameters, *, payload_mass: float | None = None,
-                     friction_scale: float = 1.0) -> Parameters:
-    """The plant's true parameters: ``base`` with a payload mass and a friction scale.
-
-    The payload's central inertia scales with its mass (same body, other density):
-    I_w = base.I_w m_w / base.m_w (unchanged when base.m_w = 0).
-
-    Raises:
-        ParameterError: a negative payload or friction scale, or a non-finite value.
-    """
-    over: dict[str, float] = {}
-    if payload_mass is not None:
-        m = float(payload_mass)
-        if not math.isfinite(m) or m < 0.0:
-            raise ParameterError(f"payload_mass must be a finite mass >= 0 kg, got {payload_mass!r}")
-        over["m_w"] = m
-        if base.m_w > 0.0:
-            over["I_w"] = base.I_w * m / base.m_w
-    fs = float(friction_scale)
-    if not math.isfinite(fs) or fs < 0.0:
-        raise ParameterError(f"friction_scale must be finite and >= 0, got {friction_scale!r}")
-    if fs != 1.0:
-        over["xi"] = base.xi * fs
-    return base.replace(**over) if over else base
-
 
 
 class Plant:
@@ -120,6 +101,12 @@ class Plant:
         seed: Seed of the sensor-noise generator (``numpy.random.default_rng``).
         servo: The servo model; ``None`` tunes :meth:`ServoModel.for_robot` to the *nominal*
             ``robot`` (the hardware does not know the payload).
+        backend: ``"auto"`` (default): the compiled plant (``tripod.model._ctripod``, the same
+            physics about 100x faster, ``docs/compiled_plant.md``) for the full model with RK4
+            and Baumgarte stabilisation, else the Python one; when the extension is missing, a
+            warning names the reason and the Python plant runs. ``"compiled"``: that or a
+            :class:`~tripod.exceptions.ParameterError`. ``"python"``: the reference, the
+            Pinocchio calls of :class:`~tripod.model.polar.PolarForwardDynamics` in Python.
 
     Attributes:
         t: Time, s.  q, v: State (model order).  last_forces: Rod forces applied over the last
@@ -134,7 +121,7 @@ class Plant:
                  stabilisation: str = "baumgarte", sensor_noise_std: float = 0.0,
                  rate_noise_std: float | None = None, payload_mass: float | None = None,
                  friction_scale: float = 1.0, seed: int | None = None,
-                 servo: ServoModel | None = None):
+                 servo: ServoModel | None = None, backend: str = "auto"):
         nominal = robot if robot is not None else Tripod("full")
         params = plant_parameters(nominal.params, payload_mass=payload_mass,
                                   friction_scale=friction_scale)
@@ -176,8 +163,34 @@ class Plant:
         self._polar = (PolarForwardDynamics(self.robot.model, self.params, dyn.actuated,
                                             dyn.friction, baumgarte=self._bg)
                        if self.has_servos else None)
+        self.backend = self._choose_backend(backend)
+        self._batch = None
+        if self.backend == "compiled":
+            row = compiled.plant_inputs(self.robot, self.servo, self._bg,
+                                        CONSTRAINT_EVENT_TOLERANCE)
+            self._batch = BatchPlant(1, row, dt=self.dt)
         q0 = self.robot.inverse_kinematics((self.params.x0, self.params.y0, self.params.z0))
         self.reset(q0, np.zeros(self.robot.model.nv))
+
+    def _choose_backend(self, backend: str) -> str:
+        if backend not in BACKENDS:
+            raise ParameterError(f"backend must be one of {BACKENDS}, got {backend!r}")
+        if backend == "python":
+            return backend
+        unsupported = [f"{name} {value!r}" for name, value, ok in (
+            ("variant", self.robot.variant, "full"), ("integrator", self.integrator, "rk4"),
+            ("stabilisation", self.stabilisation, "baumgarte")) if value != ok]
+        reason = compiled.unavailable_reason()
+        if backend == "compiled" and (unsupported or reason):
+            why = (f"it runs the full model with RK4 and Baumgarte, not {', '.join(unsupported)}"
+                   if unsupported else reason)
+            raise ParameterError(f"backend='compiled' is not possible: {why}")
+        if unsupported:
+            return "python"
+        if reason:
+            _warn_python_fallback(reason)
+            return "python"
+        return "compiled"
 
     # --- state --------------------------------------------------------------------------
     def reset(self, q, v, *, seed: int | None = None) -> None:
@@ -287,26 +300,38 @@ class Plant:
 
     # --- stepping ------------------------------------------------------------------------
     def step(self, voltages, servo_targets=None) -> PlantEvent | None:
-        """Advance one step ``dt`` with the voltages and servo targets held constant.
+        """Advance one step ``dt`` with the voltages and servo targets held constant
+        (:meth:`step_period` with one step)."""
+        return self.step_period(voltages, servo_targets, 1)
+
+    def step_period(self, voltages, servo_targets=None, n_substeps: int = 1) -> PlantEvent | None:
+        """Advance ``n_substeps`` steps of ``dt`` with the voltages and servo targets held
+        constant (one control period of a zero-order hold): one call of the compiled plant.
 
         Args:
-            voltages: (3,) V, finite. |u| > u_max is saturated by the drivers (counted).
+            voltages: (3,) V, finite. |u| > u_max is saturated by the drivers (counted, once
+                per step).
             servo_targets: (psi, alpha, beta) targets, rad, within the servo range; ``None``
                 keeps the previous ones (at reset: the current angles). Ignored without servos.
+            n_substeps: Number of steps (>= 1).
 
         Returns:
-            ``None``, or the :class:`PlantEvent` that stopped the plant in this step.
+            ``None``, or the :class:`PlantEvent` that stopped the plant (the remaining steps
+            are not taken).
 
         Raises:
             NonFiniteInputError: NaN or infinity in a command.
             ValueError: a command of the wrong size.
             JointLimitError: a servo target outside the servo range (the servo cannot be
                 commanded there; refused, not clamped).
+            ParameterError: ``n_substeps`` is not an integer >= 1.
             PlantStoppedError: the plant was stopped by an earlier event.
         """
         if self.event is not None:
             raise PlantStoppedError(f"the plant stopped at t = {self.event.t:.4f} s "
                                     f"({self.event.message}); call reset() first")
+        if not (isinstance(n_substeps, (int, np.integer)) and n_substeps >= 1):
+            raise ParameterError(f"n_substeps must be an integer >= 1, got {n_substeps!r}")
         u = kin.as_finite_vector(voltages, "voltages", 3)
         if servo_targets is not None and self.has_servos:
             tg = kin.as_finite_vector(servo_targets, "servo_targets", 3)
@@ -314,14 +339,40 @@ class Plant:
             if np.any(over):
                 j = int(np.argmax(over))
                 raise JointLimitError(
-                    f"servo target {('psi', 'alpha', 'beta')[j]} = {math.degrees(tg[j]):.3f} deg "
+                    f"servo target {ev.SERVO_NAMES[j]} = {math.degrees(tg[j]):.3f} deg "
                     f"is outside the servo range +-{math.degrees(self.servo.half_range):.1f} deg",
                     leg=None, margin=float(abs(tg[j]) - self.servo.half_range))
             self.servo_targets = tg.copy()
         self.saturated = np.abs(u) > self.params.u_max
+        self.voltages = u.copy()
+        if self._batch is not None:
+            return self._step_compiled(u, int(n_substeps))
+        for _ in range(int(n_substeps)):
+            event = self._step_python(u)
+            if event is not None:
+                return event
+        return None
+
+    def _step_compiled(self, u: np.ndarray, n_substeps: int) -> PlantEvent | None:
+        b = self._batch
+        b.q[0], b.v[0], b.t[0] = self.q, self.v, self.t
+        b.saturation_count[0], b.steps[0] = self.saturation_count, self.steps
+        b.servo_targets[0] = self.servo_targets
+        b.voltages[0] = u
+        b.event[0] = 0
+        b._advance(n_substeps)
+        self.q, self.v, self.t = b.q[0].copy(), b.v[0].copy(), float(b.t[0])
+        self.saturation_count, self.steps = int(b.saturation_count[0]), int(b.steps[0])
+        self.last_forces = b.last_forces[0].copy()
+        self.last_servo_torques = b.last_servo_torques[0].copy()
+        if b.event[0]:
+            self.event = b.event_of(0)
+        return self.event
+
+    def _step_python(self, u: np.ndarray) -> PlantEvent | None:
+        """One step of the Python reference (RK4 or semi-implicit Euler around Pinocchio)."""
         if self.saturated.any():
             self.saturation_count += 1
-        self.voltages = u.copy()
         us = self.saturate(u)
         r, s = self.params.r, self.params.s
         rod, sv, robot = self._rod, self._sv, self.robot
@@ -341,8 +392,7 @@ class Plant:
         try:
             q, v = self._step(robot.model, accel, self.q, self.v, self.dt)
         except SingularPoseError as exc:
-            return self._stop("singular", self.t, None, float("nan"), float("nan"),
-                              f"the dynamics became singular at t = {self.t:.4f} s: {exc}")
+            return self._stop(ev.singular(self.t, str(exc)))
         w = np.array([1, 2, 2, 1]) / 6.0 if len(forces) == 4 else np.ones(1)
         self.last_forces = np.einsum("k,kj->j", w, np.array(forces))
         if self.has_servos:
@@ -350,8 +400,7 @@ class Plant:
         self.t = t_old + self.dt
         self.steps += 1
         if not (math.isfinite(q.sum()) and math.isfinite(v.sum())):
-            return self._stop("non_finite", self.t, None, float("nan"), float("nan"),
-                              f"the state became non-finite at t = {self.t:.4f} s")
+            return self._stop(ev.non_finite(self.t))
         if self.stabilisation == "projection":
             q, v = self._project(q, v)
         self.q, self.v = q, v
@@ -374,39 +423,43 @@ class Plant:
         p = self.params
         l_new, l_old = self.q[self._rod], q_old[self._rod]
         for i in range(3):
-            for bound, name in ((p.l_min, "retracted"), (p.l_max, "extended")):
-                crossed = l_new[i] < bound if name == "retracted" else l_new[i] > bound
+            for bound, retracted in ((p.l_min, True), (p.l_max, False)):
+                crossed = l_new[i] < bound if retracted else l_new[i] > bound
                 if crossed:
                     frac = (bound - l_old[i]) / (l_new[i] - l_old[i]) if l_new[i] != l_old[i] else 1.0
                     tc = t_old + float(np.clip(frac, 0.0, 1.0)) * self.dt
-                    margin = abs(l_new[i] - bound)
-                    return self._stop(
-                        "end_stop", tc, i + 1, float(l_new[i]), float(margin),
-                        f"leg {i + 1} hit its {name} end-stop ({bound:.3f} m) at t = {tc:.4f} s: "
-                        f"l = {l_new[i]:.6f} m, {margin * 1e3:.3f} mm beyond the stroke "
-                        f"[{p.l_min:.3f}, {p.l_max:.3f}] m")
+                    return self._stop(ev.end_stop(tc, i + 1, float(l_new[i]),
+                                                  float(abs(l_new[i] - bound)), p.l_min, p.l_max))
         if self.has_servos:
             ang = self.q[self._sv]
             over = np.abs(ang) > self.servo.half_range
             if np.any(over):
                 j = int(np.argmax(over))
-                return self._stop(
-                    "servo_range", self.t, j + 1, float(ang[j]),
-                    float(abs(ang[j]) - self.servo.half_range),
-                    f"servo {('psi', 'alpha', 'beta')[j]} left its range at t = {self.t:.4f} s: "
-                    f"{math.degrees(ang[j]):.3f} deg")
+                return self._stop(ev.servo_range(self.t, j + 1, float(ang[j]),
+                                                 self.servo.half_range))
         viol = self.constraint_violation()
         if viol > CONSTRAINT_EVENT_TOLERANCE:
-            return self._stop("constraint", self.t, None, viol, viol - CONSTRAINT_EVENT_TOLERANCE,
-                              f"the loop residual {viol:.3e} m exceeds "
-                              f"{CONSTRAINT_EVENT_TOLERANCE:.0e} m at t = {self.t:.4f} s")
+            return self._stop(ev.constraint(self.t, viol, CONSTRAINT_EVENT_TOLERANCE))
         return None
 
-    def _stop(self, kind, t, index, value, margin, message) -> PlantEvent:
-        self.event = PlantEvent(kind, float(t), index, float(value), float(margin), message)
-        return self.event
+    def _stop(self, event: PlantEvent) -> PlantEvent:
+        self.event = event
+        return event
 
     def __repr__(self) -> str:
         return (f"Plant(variant={self.robot.variant!r}, dt={self.dt}, integrator={self.integrator!r}, "
                 f"stabilisation={self.stabilisation!r}, m_w={self.params.m_w}, xi={self.params.xi}, "
-                f"noise={self.sensor_noise_std})")
+                f"noise={self.sensor_noise_std}, backend={self.backend!r})")
+
+
+_FALLBACK_WARNED = False
+
+
+def _warn_python_fallback(reason: str) -> None:
+    """Warn once per process that the compiled plant is missing and the Python one runs."""
+    global _FALLBACK_WARNED
+    if not _FALLBACK_WARNED:
+        _FALLBACK_WARNED = True
+        warnings.warn(f"tripod: the compiled plant is not available ({reason}); using the "
+                      "Python plant, about 100x slower (build the extension with a C compiler: "
+                      "pip install -e .)", RuntimeWarning, stacklevel=4)

@@ -1,0 +1,61 @@
+"""Build of the optional C extension ``tripod.model._ctripod`` (the compiled plant).
+
+Everything else is declared in ``pyproject.toml``. The extension is plain C (the generated
+``tripod/model/_csrc/tripod_gen.c`` and the hand-written ``plant.c``, Python's C API only: no
+Pinocchio, Eigen, CMake or numpy headers at build time). OpenMP is used when the compiler has
+it. When no C compiler works the install still succeeds, without the extension: the build prints
+why, and ``tripod.sim.Plant`` then runs the Python plant with one warning naming the reason.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
+
+CSRC = os.path.join("tripod", "model", "_csrc")
+OPENMP_FLAG = "-fopenmp"
+
+
+class OptionalBuildExt(build_ext):
+    """Build the extension with OpenMP, else without; never fail the install."""
+
+    def build_extension(self, ext: Extension) -> None:
+        try:
+            super().build_extension(ext)
+            return
+        except Exception as exc:  # noqa: BLE001 -- any compiler failure: retry, then report
+            first = exc
+        if OPENMP_FLAG in ext.extra_compile_args:
+            ext.extra_compile_args = [a for a in ext.extra_compile_args if a != OPENMP_FLAG]
+            ext.extra_link_args = [a for a in ext.extra_link_args if a != OPENMP_FLAG]
+            try:
+                super().build_extension(ext)
+                print("tripod: built the compiled plant without OpenMP (one thread)",
+                      file=sys.stderr)
+                return
+            except Exception as exc:  # noqa: BLE001
+                first = exc
+        print("\n" + "=" * 78 + "\ntripod: the compiled plant (C extension tripod.model._ctripod) "
+              f"could not be built:\n  {type(first).__name__}: {first}\nThe install goes on "
+              "without it; tripod.sim.Plant will use the Python plant (about 100x slower).\n"
+              "Install a C compiler (e.g. gcc) and reinstall to get it.\n" + "=" * 78 + "\n",
+              file=sys.stderr)
+
+
+unix = os.name != "nt"
+setup(
+    ext_modules=[
+        Extension(
+            "tripod.model._ctripod",
+            sources=[os.path.join(CSRC, "plant.c"), os.path.join(CSRC, "tripod_gen.c")],
+            include_dirs=[CSRC],
+            extra_compile_args=(["-O3", OPENMP_FLAG] if unix else ["/O2"]),
+            extra_link_args=([OPENMP_FLAG] if unix else []),
+            optional=True,
+        )
+    ],
+    cmdclass={"build_ext": OptionalBuildExt},
+)

@@ -1,0 +1,121 @@
+"""Tests of :mod:`tripod.sim.batch`: N compiled plants in one call, each equal to its own
+Python plant, threads not changing a bit, and the fast rows of payload and friction."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import tripod
+from tripod.model import compiled as cm
+from tripod.sim import BatchPlant, Plant, PlantRowFactory, plant_parameters
+from tripod.sim.batch import max_threads
+from tripod.sim.plant import CONSTRAINT_EVENT_TOLERANCE, DEFAULT_BAUMGARTE
+
+pytestmark = pytest.mark.skipif(cm.extension() is None,
+                                reason=f"compiled plant not built: {cm.unavailable_reason()}")
+
+PAYLOADS = np.array([0.0, 1.3, 2.0, 4.9])
+FRICTION = np.array([0.5, 1.0, 1.25, 1.5])
+
+
+@pytest.fixture(scope="module")
+def factory() -> PlantRowFactory:
+    return PlantRowFactory(None, None, DEFAULT_BAUMGARTE, CONSTRAINT_EVENT_TOLERANCE)
+
+
+def test_factory_rows_equal_the_rows_of_rebuilt_models(factory):
+    """The payload's linear update of one body equals the row of a Tripod built with that payload
+    (URDF and all) to 1e-12 relative (the URDF prints numbers to 12 digits), friction exactly."""
+    rows = factory.rows(PAYLOADS, FRICTION)
+    for k, (m, f) in enumerate(zip(PAYLOADS, FRICTION, strict=True)):
+        robot = tripod.Tripod("full", params=plant_parameters(tripod.Parameters(), payload_mass=m,
+                                                              friction_scale=f))
+        ref = cm.plant_inputs(robot, factory.servo, DEFAULT_BAUMGARTE, CONSTRAINT_EVENT_TOLERANCE)
+        np.testing.assert_allclose(rows.p_tree[k], ref.p_tree, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(rows.p_plant[k], ref.p_plant, rtol=1e-15)
+
+
+def test_factory_refuses_negative_payloads(factory):
+    with pytest.raises(tripod.ParameterError, match="payload_mass"):
+        factory.rows([-1.0], [1.0])
+    with pytest.raises(tripod.ParameterError, match="friction_scale"):
+        factory.rows([1.0], [np.nan])
+
+
+def _start(robot):
+    return robot.state_from_point([0.0347, 0.0696, 0.868], np.zeros(3), np.zeros(3))[:2]
+
+
+def test_each_plant_of_a_batch_equals_its_python_plant(factory):
+    """Four plants of four payload/friction draws, 40 control periods of random voltages (10
+    steps each): each equals a Python plant of the same condition within 1e-9."""
+    batch = BatchPlant(4, factory.rows(PAYLOADS, FRICTION))
+    plants = [Plant(payload_mass=m, friction_scale=f, backend="python", servo=factory.servo)
+              for m, f in zip(PAYLOADS, FRICTION, strict=True)]
+    q0, v0 = _start(plants[0].robot)
+    batch.reset(slice(None), np.tile(q0, (4, 1)), np.tile(v0, (4, 1)))
+    for p in plants:
+        p.reset(q0, v0)
+    rng = np.random.default_rng(3)
+    for _ in range(40):
+        u = rng.uniform(-12.0, 12.0, (4, 3))
+        assert not batch.step(u, None, 10).any()
+        for k, p in enumerate(plants):
+            p.step_period(u[k], None, 10)
+    for k, p in enumerate(plants):
+        np.testing.assert_allclose(batch.q[k], p.q, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(batch.v[k], p.v, rtol=0, atol=1e-9)
+        assert batch.steps[k] == p.steps == 400
+
+
+@pytest.mark.skipif(max_threads() < 2, reason="one processor: no second thread to compare")
+def test_threads_change_nothing(factory):
+    """The same 16 plants stepped on 1 and on 2 threads: bit-identical states."""
+    rows = factory.rows(np.linspace(0.0, 5.0, 16), np.linspace(0.5, 1.5, 16))
+    out = []
+    for threads in (1, 2):
+        b = BatchPlant(16, rows, threads=threads)
+        q0, v0 = _start(tripod.Tripod("full"))
+        b.reset(slice(None), np.tile(q0, (16, 1)), np.tile(v0, (16, 1)))
+        u = np.tile([3.0, -2.0, 1.0], (16, 1))
+        for _ in range(20):
+            b.step(u, None, 10)
+        out.append(b.q.copy())
+    np.testing.assert_array_equal(out[0], out[1])
+
+
+def test_events_are_per_plant_and_stopped_plants_are_refused(factory):
+    """Plant 1 is driven into an end-stop (+24 V on leg 1, -24 V on leg 2: leg 2 retracts into
+    its stop first), plant 0 holds: only plant 1 stops; stepping again is refused, naming
+    plant 1, until it is reset."""
+    batch = BatchPlant(2, factory.rows([2.0, 2.0], [1.0, 1.0]))
+    q0, v0 = _start(tripod.Tripod("full"))
+    batch.reset(slice(None), np.tile(q0, (2, 1)), np.tile(v0, (2, 1)))
+    u = np.array([[0.0, 0.0, 0.0], [24.0, -24.0, 0.0]])
+    for _ in range(200):
+        if batch.step(u, None, 10).any():
+            break
+    ev0, ev1 = batch.events()
+    assert ev0 is None and ev1.kind == "end_stop" and ev1.index == 2
+    assert "retracted" in ev1.message
+    with pytest.raises(tripod.TripodError, match="plant 1 stopped"):
+        batch.step(u, None, 10)
+    batch.reset(1, q0, v0)
+    assert not batch.step(np.zeros((2, 3)), None, 1).any()
+
+
+def test_bad_commands_name_the_plant(factory):
+    batch = BatchPlant(3, factory.rows([2.0] * 3, [1.0] * 3))
+    u = np.zeros((3, 3))
+    u[2, 1] = np.nan
+    with pytest.raises(tripod.NonFiniteInputError, match="plant 2"):
+        batch.step(u)
+    tg = np.zeros((3, 3))
+    tg[1, 0] = 2.0
+    with pytest.raises(tripod.JointLimitError, match="servo target psi of plant 1"):
+        batch.step(np.zeros((3, 3)), tg)
+    with pytest.raises(ValueError, match=r"shape \(3, 3\)"):
+        batch.step(np.zeros((2, 3)))
+    with pytest.raises(tripod.ParameterError, match="threads must be an integer"):
+        batch.set_threads(0)
