@@ -39,6 +39,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "reduced, PD, feed-forward = open loop)")
     p.add_argument("--baseline-dts", type=float, nargs="+", default=[0.01, 0.001],
                    help="control periods of the baselines, s (10 ms: the env's; 1 ms: tracking.py's)")
+    p.add_argument("--plant", choices=("compiled", "python"), default="compiled",
+                   help="plant backend (default: compiled; python: the reference)")
     p.add_argument("--json", type=Path, default=None, help="write the rows to this JSON file")
     p.add_argument("--markdown", action="store_true", help="print a markdown table")
     return p
@@ -46,7 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: int = 20,
              seed: int = 0, baselines: bool = False, baseline_dts: tuple[float, ...] = (0.01, 0.001),
-             progress: bool = True) -> list[dict[str, Any]]:
+             progress: bool = True, plant: str = "compiled") -> list[dict[str, Any]]:
     """The rows of the table: every policy on every condition.
 
     Args:
@@ -57,6 +59,7 @@ def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: in
         baselines: Add the classical controllers.
         baseline_dts: Their control periods, s.
         progress: Print one line per row to stderr.
+        plant: The plant backend (``"compiled"`` or ``"python"``).
     """
     policies = [LearnedPolicy(r) for r in runs]
     if baselines:
@@ -65,7 +68,7 @@ def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: in
     for cond in conditions or list(CONDITIONS):
         for pol in policies:
             t0 = time.perf_counter()
-            row, _ = score_policy(pol, cond, episodes, seed)
+            row, _ = score_policy(pol, cond, episodes, seed, plant_kwargs={"backend": plant})
             row["eval_wall_clock_s"] = round(time.perf_counter() - t0, 2)
             rows.append(row)
             if progress:
@@ -108,7 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     if not args.runs and not args.baselines:
         build_parser().error("give run folders and/or --baselines")
     rows = evaluate(args.runs, args.conditions, args.episodes, args.seed, args.baselines,
-                    tuple(args.baseline_dts))
+                    tuple(args.baseline_dts), plant=args.plant)
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rows, indent=1) + "\n")

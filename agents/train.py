@@ -41,15 +41,26 @@ import yaml
 from stable_baselines3 import PPO, SAC, TD3
 from stable_baselines3.common.env_util import make_vec_env
 from stable_baselines3.common.noise import NormalActionNoise, OrnsteinUhlenbeckActionNoise
-from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv, VecEnv, VecNormalize
+from stable_baselines3.common.vec_env import (
+    DummyVecEnv,
+    SubprocVecEnv,
+    VecEnv,
+    VecMonitor,
+    VecNormalize,
+)
 
 import envs  # noqa: F401  (registers the tripod ids)
+from envs.sb3 import SB3PackagingVecEnv
+from tripod.model import compiled
 
 __all__ = ["ALGOS", "HYPERPARAMS_DIR", "load_hyperparams", "parse_kv", "build_parser", "train", "main"]
 
 #: Directory of the per-algorithm hyperparameter files.
 HYPERPARAMS_DIR = Path(__file__).resolve().parent / "hyperparams"
 #: Keys of a hyperparameter entry that are not SB3 constructor arguments.
+#: Vectorised-env choices of ``--vec-env``.
+VEC_ENVS = ("auto", "batched", "dummy", "subproc")
+PACKAGING_ID = "tripod/Packaging-v0"
 _META_KEYS = ("n_timesteps", "policy", "n_envs", "normalize", "env_kwargs", "noise_type", "noise_std",
               "env_wrapper")
 
@@ -136,8 +147,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--timesteps", type=int, default=None, help="total env steps (default: YAML)")
     p.add_argument("--seed", type=int, default=0, help="seed of the model and of the envs")
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: YAML)")
-    p.add_argument("--vec-env", choices=("dummy", "subproc"), default="dummy",
-                   help="vectorised env class")
+    p.add_argument("--vec-env", choices=VEC_ENVS, default="auto",
+                   help="vectorised env: 'batched' (envs.sb3, all envs in one compiled call; "
+                   "tripod/Packaging-v0 only), 'dummy', 'subproc'; 'auto' (default): batched "
+                   "when the compiled plant is available")
+    p.add_argument("--sim-threads", type=int, default=1,
+                   help="threads of the batched env's compiled plant")
     p.add_argument("--out", type=Path, required=True, help="run folder (created)")
     p.add_argument("--tensorboard", type=Path, default=None, help="TensorBoard log dir (optional)")
     p.add_argument("--no-progress", action="store_true", help="hide SB3's progress bar")
@@ -162,11 +177,27 @@ def _hyperparams(args: argparse.Namespace) -> dict[str, Any]:
     return hp
 
 
+def _batched(args: argparse.Namespace) -> bool:
+    """Whether the run uses the batched env (``--vec-env``)."""
+    if args.vec_env == "batched":
+        if args.env_id != PACKAGING_ID:
+            raise SystemExit(f"--vec-env batched is the env {PACKAGING_ID!r} only")
+        if compiled.extension() is None:
+            raise SystemExit(f"--vec-env batched: {compiled.unavailable_reason()}")
+        return True
+    return (args.vec_env == "auto" and args.env_id == PACKAGING_ID
+            and compiled.extension() is not None)
+
+
 def _make_venv(args: argparse.Namespace, hp: dict[str, Any], n_envs: int) -> VecEnv:
     """The seeded vectorised envs, wrapped in ``VecNormalize`` when ``hp["normalize"]`` is on."""
-    vec_cls = SubprocVecEnv if args.vec_env == "subproc" and n_envs > 1 else DummyVecEnv
-    venv = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed, env_kwargs=hp["env_kwargs"],
-                        vec_env_cls=vec_cls)
+    if _batched(args):
+        venv = VecMonitor(SB3PackagingVecEnv(n_envs, seed=args.seed, threads=args.sim_threads,
+                                             **hp["env_kwargs"]))
+    else:
+        vec_cls = SubprocVecEnv if args.vec_env == "subproc" and n_envs > 1 else DummyVecEnv
+        venv = make_vec_env(args.env_id, n_envs=n_envs, seed=args.seed,
+                            env_kwargs=hp["env_kwargs"], vec_env_cls=vec_cls)
     normalize = hp.get("normalize", False)
     if normalize:
         norm_kwargs = normalize if isinstance(normalize, dict) else {}

@@ -1,13 +1,25 @@
-"""Environment throughput: steps per second with random actions.
+"""Environment and plant throughput, every runner measured in the same run, as ratios.
 
-Measures ``tripod/Packaging-v0`` (both action modes) as a single env and in SB3's
-``SubprocVecEnv`` with 2 workers; when ``mujoco`` is installed, gymnasium's ``Reacher-v5`` in the
-same run, and the ratio tripod / Reacher (single env). ``--profile`` prints the top functions of
-a cProfile of the single-env loop (where the time of one step goes).
+    python benchmarks/env_speed.py [--seconds S] [--json PATH] [--no-subproc] [--profile]
 
-Example:
-    .venv/bin/python benchmarks/env_speed.py --steps 1000
-    .venv/bin/python benchmarks/env_speed.py --steps 500 --profile
+Rows (``--json`` writes them as a list of dicts with the keys ``runner``, ``mode``, ``n_envs``,
+``threads``, ``steps_per_s``, ``ratio_to_python``, ``ratio_to_reacher``):
+
+* ``single``: ``tripod/Packaging-v0`` (``gym.make``, random actions, resets included) on the
+  Python plant (``plant_backend="python"``, the reference the ratios divide by) and on the
+  compiled one (the default), both action modes;
+* ``vector``: :class:`envs.vector.PackagingVectorEnv` with 16, 64 and 256 sub-envs on 1 and 2
+  threads (observations, rewards and the residual mode's controller included);
+* ``subproc``: SB3's ``SubprocVecEnv`` of the compiled single env, 2 workers;
+* ``reacher``: gymnasium's ``Reacher-v5`` (MuJoCo), when ``mujoco`` is installed (the
+  ``[mujoco]`` extra);
+* ``plant`` and ``mujoco_same_mechanism``: physics steps per second of the tripod's compiled
+  plant (one plant, and a batch on 2 threads) against MuJoCo stepping the same mechanism
+  (:func:`tripod.model.mjcf.mjcf_text`: three ``connect`` equalities, RK4, 1 ms) with its
+  default ``solref`` and a stiff one (0.002 s), random voltages held 10 steps; the largest loop
+  gap |p_rod - p_M| over the run is printed beside each.
+
+The machine's speed varies from run to run; read the ratios, measured side by side.
 """
 
 from __future__ import annotations
@@ -16,10 +28,12 @@ import argparse
 import cProfile
 import importlib
 import io
+import json
 import pstats
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -28,23 +42,55 @@ from stable_baselines3.common.vec_env import SubprocVecEnv
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # run as a script from anywhere
 importlib.import_module("envs")                                 # registers tripod/Packaging-v0
 
-__all__ = ["single_env_speed", "subproc_speed", "main"]
+from envs.vector import PackagingVectorEnv  # noqa: E402
+from tripod.model import compiled  # noqa: E402
+from tripod.sim.batch import max_threads  # noqa: E402
+
+try:  # optional: the [mujoco] extra
+    import mujoco
+except ImportError:
+    mujoco = None
+
+__all__ = ["single_env_speed", "vector_speed", "subproc_speed", "plant_speed", "mujoco_speed",
+           "main"]
+
+ENV_ID = "tripod/Packaging-v0"
 
 
-def single_env_speed(env_id: str, steps: int, seed: int = 0, **kwargs) -> float:
+def _timed(step, seconds: float, per_call: int) -> float:
+    """Calls of ``step`` per second over about ``seconds`` (after 3 warm-up calls) times
+    ``per_call``."""
+    for _ in range(3):
+        step()
+    n, t0 = 0, time.perf_counter()
+    while time.perf_counter() - t0 < seconds:
+        step()
+        n += 1
+    return n * per_call / (time.perf_counter() - t0)
+
+
+def single_env_speed(env_id: str, seconds: float, seed: int = 0, **kwargs) -> float:
     """Steps per second of one env with random actions (resets included)."""
     env = gym.make(env_id, **kwargs)
     env.action_space.seed(seed)
     env.reset(seed=seed)
-    actions = [env.action_space.sample() for _ in range(steps)]
-    t0 = time.perf_counter()
-    for a in actions:
-        _, _, term, trunc, _ = env.step(a)
+
+    def step():
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
         if term or trunc:
             env.reset()
-    dt = time.perf_counter() - t0
+
+    out = _timed(step, seconds, 1)
     env.close()
-    return steps / dt
+    return out
+
+
+def vector_speed(n_envs: int, threads: int, seconds: float, **kwargs) -> float:
+    """Env steps per second of :class:`PackagingVectorEnv` with random actions."""
+    venv = PackagingVectorEnv(n_envs, threads=threads, **kwargs)
+    venv.reset(seed=0)
+    rng = np.random.default_rng(0)
+    return _timed(lambda: venv.step(rng.uniform(-1.0, 1.0, (n_envs, 3))), seconds, n_envs)
 
 
 def _make(env_id: str, kwargs: dict, rank: int):
@@ -56,71 +102,169 @@ def _make(env_id: str, kwargs: dict, rank: int):
     return thunk
 
 
-def subproc_speed(env_id: str, steps: int, n_workers: int = 2, **kwargs) -> float:
+def subproc_speed(env_id: str, seconds: float, n_workers: int = 2, **kwargs) -> float:
     """Env steps per second (summed over the workers) of SB3's ``SubprocVecEnv``."""
     venv = SubprocVecEnv([_make(env_id, kwargs, i) for i in range(n_workers)])
     venv.reset()
     rng = np.random.default_rng(0)
-    n_iter = max(1, steps // n_workers)
-    t0 = time.perf_counter()
-    for _ in range(n_iter):
-        venv.step(rng.uniform(-1, 1, (n_workers,) + venv.action_space.shape).astype(np.float32))
-    dt = time.perf_counter() - t0
+    shape = (n_workers,) + venv.action_space.shape
+    out = _timed(lambda: venv.step(rng.uniform(-1, 1, shape).astype(np.float32)), seconds,
+                 n_workers)
     venv.close()
-    return n_iter * n_workers / dt
+    return out
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Print the table (and the profile with ``--profile``)."""
-    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("--steps", type=int, default=1000, help="steps per measurement")
-    p.add_argument("--workers", type=int, default=2, help="SubprocVecEnv workers")
-    p.add_argument("--profile", action="store_true", help="cProfile the single-env loop")
-    p.add_argument("--no-subproc", action="store_true", help="skip the SubprocVecEnv rows")
-    args = p.parse_args(argv)
+def _loop_gap(q: np.ndarray, rows) -> float:
+    """Largest |p_rod_i - p_M| (m) of a plant's state (the closure rows of the full model)."""
+    phi = np.zeros(10)
+    compiled.extension().residual(q, rows.p_tree_full, rows.p_loops_full, phi)
+    return float(np.abs(phi[:9]).reshape(3, 3).max())
 
+
+def plant_speed(n_plants: int, threads: int, seconds: float) -> tuple[float, float]:
+    """(physics steps per second, largest loop gap m) of the compiled plant: ``n_plants``
+    plants, random voltages held for 10 steps of 1 ms (one control period per call)."""
+    venv = PackagingVectorEnv(n_plants, threads=threads, action_mode="voltage")
+    venv.reset(seed=0)
+    b = venv.plant
+    rng = np.random.default_rng(0)
+    gap = [0.0]
+    q0, v0 = b.q.copy(), b.v.copy()
+
+    def step():
+        b.step(rng.uniform(-10.0, 10.0, (n_plants, 3)), None, 10, check_stopped=False)
+        gap[0] = max(gap[0], _loop_gap(b.q[0], b.rows.__class__(
+            *(getattr(b.rows, f)[0] for f in b.rows.__dataclass_fields__))))
+        stopped = np.flatnonzero(b.event)
+        if stopped.size:  # a rod at its end-stop: start that plant again
+            b.reset(stopped, q0[stopped], v0[stopped])
+
+    return _timed(step, seconds, 10 * n_plants), gap[0]
+
+
+def mujoco_speed(seconds: float, solref: tuple[float, float] | None) -> tuple[float, float]:
+    """(physics steps per second, largest loop gap m) of MuJoCo on the same mechanism."""
+    from tripod.model.mjcf import initial_state, mjcf_text  # noqa: PLC0415 -- needs mujoco
+    from tripod.model.robot import Tripod  # noqa: PLC0415
+
+    m = mujoco.MjModel.from_xml_string(mjcf_text(solref=solref))
+    d = mujoco.MjData(m)
+    robot = Tripod("full")
+    q0, v0, _ = robot.state_from_point([0.0347, 0.0696, 0.868], np.zeros(3), np.zeros(3))
+    qp, vp = initial_state(robot, q0, v0)
+    d.qpos[:], d.qvel[:] = qp, vp
+    mujoco.mj_forward(m, d)
+    sites = [(m.site(f"leg{i}_at_M_pred").id, m.site(f"leg{i}_at_M_succ").id) for i in (1, 2, 3)]
+    rng = np.random.default_rng(0)
+    gap = [0.0]
+
+    def step():
+        d.ctrl[:3] = rng.uniform(-10.0, 10.0, 3)
+        for _ in range(10):
+            mujoco.mj_step(m, d)
+        gap[0] = max(gap[0], max(float(np.linalg.norm(d.site_xpos[a] - d.site_xpos[b]))
+                                 for a, b in sites))
+        if abs(d.qpos[2] - 1.025) > 0.17:  # a rod near its stroke end: start again
+            d.qpos[:], d.qvel[:] = qp, vp
+            mujoco.mj_forward(m, d)
+
+    return _timed(step, seconds, 10), gap[0]
+
+
+def _row(runner: str, mode: str | None, n_envs: int, threads: int, sps: float) -> dict[str, Any]:
+    return {"runner": runner, "mode": mode, "n_envs": n_envs, "threads": threads,
+            "steps_per_s": round(sps, 1), "ratio_to_python": None, "ratio_to_reacher": None}
+
+
+def _measure(args) -> list[dict[str, Any]]:
+    threads = [1] + ([2] if max_threads() >= 2 else [])
     rows = []
     for mode in ("residual", "voltage"):
         kw = {"action_mode": mode}
-        rows.append((f"tripod/Packaging-v0 {mode}", "1 env",
-                     single_env_speed("tripod/Packaging-v0", args.steps, **kw)))
+        rows.append({**_row("single", mode, 1, 1, single_env_speed(
+            ENV_ID, args.seconds, plant_backend="python", **kw)), "backend": "python"})
+        rows.append({**_row("single", mode, 1, 1, single_env_speed(ENV_ID, args.seconds, **kw)),
+                     "backend": "compiled"})
+        for n in (16, 64, 256):
+            for th in threads:
+                rows.append(_row("vector", mode, n, th, vector_speed(n, th, args.seconds, **kw)))
         if not args.no_subproc:
-            rows.append((f"tripod/Packaging-v0 {mode}", f"SubprocVecEnv x{args.workers}",
-                         subproc_speed("tripod/Packaging-v0", args.steps, args.workers, **kw)))
-    reacher = None
-    try:
-        import mujoco  # noqa: F401, PLC0415 -- optional dependency: Reacher-v5 only when installed
+            rows.append(_row("subproc", mode, 2, 1, subproc_speed(ENV_ID, args.seconds, 2, **kw)))
+    if mujoco is not None:
+        rows.append(_row("reacher", None, 1, 1, single_env_speed("Reacher-v5", args.seconds)))
+    for n, th in ((1, 1), (64, threads[-1])):
+        sps, gap = plant_speed(n, th, args.seconds)
+        rows.append({**_row("plant", None, n, th, sps), "loop_gap_m": gap})
+    if mujoco is not None:
+        for label, solref in (("default solref", None), ("solref 0.002 1", (0.002, 1.0))):
+            sps, gap = mujoco_speed(args.seconds, solref)
+            rows.append({**_row("mujoco_same_mechanism", label, 1, 1, sps), "loop_gap_m": gap})
+    return rows
 
-        reacher = single_env_speed("Reacher-v5", max(args.steps, 5000))
-        rows.append(("Reacher-v5", "1 env", reacher))
-        if not args.no_subproc:
-            rows.append(("Reacher-v5", f"SubprocVecEnv x{args.workers}",
-                         subproc_speed("Reacher-v5", max(args.steps, 5000), args.workers)))
-    except ImportError:
-        pass
-    print(f"{'env':<32s} {'runner':<18s} {'steps/s':>10s}")
-    for name, runner, sps in rows:
-        print(f"{name:<32s} {runner:<18s} {sps:10.1f}")
-    if reacher is not None:
-        for name, runner, sps in rows:
-            if name.startswith("tripod") and runner == "1 env":
-                print(f"ratio {name} / Reacher-v5 (1 env): {sps / reacher:.4f}")
-    else:
-        print("mujoco is not installed: Reacher-v5 not measured, no ratio")
+
+def _ratios(rows: list[dict[str, Any]]) -> None:
+    python = {r["mode"]: r["steps_per_s"] for r in rows
+              if r["runner"] == "single" and r.get("backend") == "python"}
+    reacher = next((r["steps_per_s"] for r in rows if r["runner"] == "reacher"), None)
+    for r in rows:
+        if r["mode"] in python:
+            r["ratio_to_python"] = round(r["steps_per_s"] / python[r["mode"]], 2)
+        if reacher and r["runner"] in ("single", "vector", "subproc"):
+            r["ratio_to_reacher"] = round(r["steps_per_s"] / reacher, 3)
+    mj = [r for r in rows if r["runner"] == "mujoco_same_mechanism"]
+    for r in rows:
+        if r["runner"] == "plant" and mj:
+            r["ratio_to_mujoco_default"] = round(r["steps_per_s"] / mj[0]["steps_per_s"], 2)
+
+
+def _profile(steps: int) -> None:
+    env = gym.make(ENV_ID, action_mode="residual")
+    env.reset(seed=0)
+    env.action_space.seed(0)
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(steps):
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        if term or trunc:
+            env.reset()
+    prof.disable()
+    s = io.StringIO()
+    pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(20)
+    print(s.getvalue())
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print the table (and write the rows with ``--json``)."""
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("--seconds", type=float, default=2.0, help="seconds per measurement")
+    p.add_argument("--json", type=Path, default=None, help="write the rows to this JSON file")
+    p.add_argument("--profile", action="store_true", help="cProfile the single-env loop")
+    p.add_argument("--no-subproc", action="store_true", help="skip the SubprocVecEnv rows")
+    args = p.parse_args(argv)
+    if compiled.extension() is None:
+        print(f"the compiled plant is not available: {compiled.unavailable_reason()}",
+              file=sys.stderr)
+        return 1
+    rows = _measure(args)
+    _ratios(rows)
+    print("| runner | mode | n_envs | threads | steps/s | x python env | x Reacher-v5 | note |")
+    print("|---|---|---:|---:|---:|---:|---:|---|")
+    for r in rows:
+        note = r.get("backend", "")
+        if "loop_gap_m" in r:
+            note = f"loop gap {r['loop_gap_m']:.1e} m"
+        if "ratio_to_mujoco_default" in r:
+            note += f", x MuJoCo (default) {r['ratio_to_mujoco_default']}"
+        print(f"| {r['runner']} | {r['mode'] or ''} | {r['n_envs']} | {r['threads']} | "
+              f"{r['steps_per_s']:.0f} | {r['ratio_to_python'] or ''} | "
+              f"{r['ratio_to_reacher'] or ''} | {note} |")
+    if mujoco is None:
+        print("mujoco is not installed (pip install -e '.[mujoco]'): no Reacher-v5 or MuJoCo rows")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(rows, indent=1) + "\n")
     if args.profile:
-        env = gym.make("tripod/Packaging-v0", action_mode="residual")
-        env.reset(seed=0)
-        env.action_space.seed(0)
-        prof = cProfile.Profile()
-        prof.enable()
-        for _ in range(args.steps):
-            _, _, term, trunc, _ = env.step(env.action_space.sample())
-            if term or trunc:
-                env.reset()
-        prof.disable()
-        s = io.StringIO()
-        pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(20)
-        print(s.getvalue())
+        _profile(500)
     return 0
 
 

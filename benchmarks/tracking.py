@@ -57,12 +57,14 @@ def _controller(name: str):
     return _controllers[name]
 
 
-def _run_cell(controller: str, condition: str, specs: list[bm.EpisodeSpec], motion: str | None
-              ) -> tuple[str, str, list[dict[str, Any]], float, str | None]:
-    """Run the episodes of one table cell; returns its scores and the CPU time, s."""
+def _run_cell(controller: str, condition: str, specs: list[bm.EpisodeSpec], motion: str | None,
+              plant: str = "compiled") -> tuple[str, str, list[dict[str, Any]], float, str | None]:
+    """Run the episodes of one table cell on the ``plant`` backend; returns its scores and the
+    CPU time, s."""
     cpu0 = time.process_time()
     traj = bm.motions()[motion] if motion else PackagingParabola.from_params()
-    scores = [bm.run_spec(spec, _controller(controller), traj)[1] for spec in specs]
+    scores = [bm.run_spec(spec, _controller(controller), traj, backend=plant)[1]
+              for spec in specs]
     return controller, condition, scores, time.process_time() - cpu0, motion
 
 
@@ -76,11 +78,11 @@ def _cells(quick: bool, n: int, seed: int) -> list[tuple[str, str, list, None]]:
     return cells
 
 
-def _run(cells, jobs: int):
+def _run(cells, jobs: int, plant: str = "compiled"):
     if jobs <= 1:
-        return [_run_cell(*c) for c in cells]
+        return [_run_cell(*c, plant) for c in cells]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(_run_cell, *c) for c in cells]
+        futures = [pool.submit(_run_cell, *c, plant) for c in cells]
         return [f.result() for f in futures]
 
 
@@ -154,6 +156,8 @@ def _parser() -> argparse.ArgumentParser:
                         help=f"episodes per random condition (default {QUICK_EPISODES} quick, "
                         f"{FULL_EPISODES} full)")
     parser.add_argument("--seed", type=int, default=0, help="benchmark seed (default 0)")
+    parser.add_argument("--plant", choices=("compiled", "python"), default="compiled",
+                        help="plant backend: the compiled one (default) or the Python reference")
     parser.add_argument("--jobs", type=int, default=min(os.cpu_count() or 1, 8), metavar="N",
                         help="worker processes (default: the CPU count, at most 8)")
     return parser
@@ -248,9 +252,10 @@ def main(argv: list[str] | None = None) -> int:
     if not args.quick:
         cells += [(controller, "nominal", bm.episodes("nominal", 1, args.seed), motion)
                   for motion in bm.motions() for controller in bm.CONTROLLERS]
-    rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs))
+    rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs, args.plant))
     mode = "quick" if args.quick else "full"
-    print(f"## Tracking benchmark ({mode}: packaging move, 1 kHz, seed {args.seed})\n")
+    print(f"## Tracking benchmark ({mode}: packaging move, 1 kHz, seed {args.seed}, "
+          f"{args.plant} plant)\n")
     print(bm.markdown_table(rows))
     drift_rows, ablation_rows = [], []
     if not args.quick:

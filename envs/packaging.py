@@ -59,6 +59,7 @@ OBSERVATION_NAMES = (
 OBSERVATION_SCALES = np.array(
     [0.005] * 3 + [0.02] * 3 + [0.175] * 3 + [0.16] * 3 + [0.5] * 3 + [1.0] + [1.0] * 3)
 _OBS_BOUND = 10.0
+_INV_SCALE = 1.0 / OBSERVATION_SCALES
 # Tolerance on the action bounds for float32 rounding of an action at +-1.
 _ACTION_TOL = 1e-6
 # Errors of the controller or the plant that end an episode (termination) instead of raising.
@@ -266,7 +267,6 @@ class PackagingEnv(gym.Env):
         self._ref = _reference(self.params, self.trajectory, self.control_dt)
         self._n_steps = self._ref["l"].shape[0] - 1
         self._l_mid = self.params.l0 + 0.5 * self.params.stroke
-        self._inv_scale = 1.0 / OBSERVATION_SCALES
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         self.observation_space = spaces.Box(-_OBS_BOUND, _OBS_BOUND, shape=(len(OBSERVATION_NAMES),),
@@ -325,12 +325,17 @@ class PackagingEnv(gym.Env):
         """
         super().reset(seed=seed)
         self.episode = ep = self._draw_episode(options)
-        self.plant = Plant(dt=self.physics_dt, sensor_noise_std=ep.noise_std,
-                           payload_mass=ep.payload_mass, friction_scale=ep.friction_scale,
-                           seed=ep.seed, backend=self.plant_backend)
+        if self.plant is not None and self.plant.backend == "compiled":
+            self.plant.set_condition(payload_mass=ep.payload_mass,
+                                     friction_scale=ep.friction_scale,
+                                     sensor_noise_std=ep.noise_std)
+        else:
+            self.plant = Plant(dt=self.physics_dt, sensor_noise_std=ep.noise_std,
+                               payload_mass=ep.payload_mass, friction_scale=ep.friction_scale,
+                               seed=ep.seed, backend=self.plant_backend)
         q0, v0 = self._initial_state()
         self.plant.reset(q0, v0, seed=ep.seed)
-        if self.action_mode == "residual":
+        if self.action_mode == "residual" and self.plant.backend == "python":
             self.compensating_controller().reset(self.trajectory)
         self._k = 0
         self._prev_action = np.zeros(3)
@@ -361,15 +366,9 @@ class PackagingEnv(gym.Env):
             dl_meas: Measured rod speeds (3,), m/s.
             prev_action: The previous action (3,) in [-1, 1].
         """
-        i = self._ref_index(k)
-        r = self._ref
-        raw = np.concatenate([r["l"][i] - l_meas, r["dl"][i] - dl_meas, r["l"][i] - self._l_mid,
-                              r["dl"][i], r["ddl"][i],
-                              (2.0 * min(k * self.control_dt / self.tau, 1.0) - 1.0,), prev_action])
-        obs = raw * self._inv_scale
-        np.clip(obs, -_OBS_BOUND, _OBS_BOUND, out=obs)
-        np.nan_to_num(obs, copy=False, nan=_OBS_BOUND)
-        return obs.astype(np.float32)
+        return observations(self._ref, np.array([k]), np.asarray(l_meas)[None],
+                            np.asarray(dl_meas)[None], np.asarray(prev_action)[None],
+                            self.control_dt, self.tau, self._l_mid)[0]
 
     def compensating_controller(self):
         """The compensating controller of the residual mode (created on first use)."""
@@ -511,14 +510,9 @@ class PackagingEnv(gym.Env):
             err: The position error of E after the step, m.
             terminated: Whether the step ends the episode.
         """
-        track = -self.tracking_weight * (min(err, self.max_tracking_error) / 0.01)
-        effort = -self.effort_weight * float(np.mean((u / self.u_max) ** 2))
-        smooth = -self.smoothness_weight * float(np.mean((a - self._prev_action) ** 2))
-        term = 0.0
-        if terminated:   # the penalty plus the cost of staying at the bound until tau
-            steps_left = max(0, self._n_steps - self._k)
-            term = -(self.termination_penalty + self.tracking_weight
-                     * (self.max_tracking_error / 0.01) * steps_left)
+        terms = reward_terms(self, a[None], self._prev_action[None], u[None], np.array([err]),
+                             np.array([terminated]), np.array([self._k]))
+        track, effort, smooth, term = (float(x[0]) for x in terms)
         reward = track + effort + smooth + term
         return float(reward), {"reward_tracking": track, "reward_effort": effort,
                                "reward_smoothness": smooth, "reward_termination": term}
@@ -556,3 +550,33 @@ def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[s
     servo = ServoModel.for_robot(Tripod("full", params=params)).target_for(ref.gripper, ref.dgripper)
     return {"t": t, "M": ref.p, "E": ref.p_E, "l": ref.l, "dl": ref.dl, "ddl": ref.ddl,
             "servo": servo}
+
+
+def observations(ref: dict[str, np.ndarray], k: np.ndarray, l_meas: np.ndarray,
+                 dl_meas: np.ndarray, prev_action: np.ndarray, control_dt: float, tau: float,
+                 l_mid: float) -> np.ndarray:
+    """The observations (N, 19) float32 of N envs at control steps ``k`` (N,) for their readings
+    (N, 3) m and m/s and previous actions (N, 3); the table of the class docstring."""
+    i = np.minimum(k, ref["l"].shape[0] - 1)
+    phase = 2.0 * np.minimum(k * control_dt / tau, 1.0) - 1.0
+    raw = np.concatenate([ref["l"][i] - l_meas, ref["dl"][i] - dl_meas, ref["l"][i] - l_mid,
+                          ref["dl"][i], ref["ddl"][i], phase[:, None], prev_action], axis=1)
+    obs = raw * _INV_SCALE
+    np.clip(obs, -_OBS_BOUND, _OBS_BOUND, out=obs)
+    np.nan_to_num(obs, copy=False, nan=_OBS_BOUND)
+    return obs.astype(np.float32)
+
+
+def reward_terms(cfg: PackagingEnv, a: np.ndarray, prev: np.ndarray, u: np.ndarray,
+                 err: np.ndarray, terminated: np.ndarray, k: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The reward terms (tracking, effort, smoothness, termination), each (N,), of N steps with
+    the weights of ``cfg``: actions (N, 3), previous actions, voltages (N, 3) V, errors of E (N,)
+    m, termination flags and control steps after the step (N,)."""
+    track = -cfg.tracking_weight * (np.minimum(err, cfg.max_tracking_error) / 0.01)
+    effort = -cfg.effort_weight * np.mean((u / cfg.u_max) ** 2, axis=1)
+    smooth = -cfg.smoothness_weight * np.mean((a - prev) ** 2, axis=1)
+    steps_left = np.maximum(0, cfg._n_steps - k)
+    term = np.where(terminated, -(cfg.termination_penalty + cfg.tracking_weight
+                                  * (cfg.max_tracking_error / 0.01) * steps_left), 0.0)
+    return track, effort, smooth, term

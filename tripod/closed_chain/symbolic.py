@@ -48,18 +48,27 @@ class SymbolicTree:
     Args:
         model: The Pinocchio model whose topology the expressions follow (its numbers are the
             symbolic input ``p``, laid out by :meth:`TreeTopology.parameter_vector`).
+        nonzero: Optional mask (n_params,) of the inputs that may be non-zero; the others are
+            structural zeros, baked into the expressions (a massless slider, a centre of mass on
+            an axis, a product of inertia), which the generated code then cannot take. The
+            run-time side checks them (:meth:`TreeTopology.check_zeros`).
 
     Raises:
         ParameterError: a joint type the topology does not handle.
     """
 
-    def __init__(self, model: pin.Model):
+    def __init__(self, model: pin.Model, nonzero: np.ndarray | None = None):
         self.topology = TreeTopology(model)
         self.joints = self.topology.joints
         self.nq = self.topology.nq
         self.n_params = self.topology.n_params
+        self.nonzero = (np.ones(self.n_params, dtype=bool) if nonzero is None
+                        else np.asarray(nonzero, dtype=bool))
+        if self.nonzero.shape != (self.n_params,):
+            raise ValueError(f"nonzero must have {self.n_params} entries")
 
     def _unpack(self, p: ca.SX):
+        p = ca.vertcat(*[p[i] if self.nonzero[i] else ca.SX(0.0) for i in range(self.n_params)])
         k = PARAMS_PER_JOINT
         rows = []
         for j in range(len(self.joints)):

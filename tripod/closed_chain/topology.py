@@ -115,6 +115,25 @@ class TreeTopology:
         out += list(model.gravity.linear)
         return np.asarray(out, dtype=float)
 
+    def check_zeros(self, values: np.ndarray, nonzero: np.ndarray, what: str = "the model") -> None:
+        """Refuse a parameter vector with a non-zero entry where generated code has a structural
+        zero (``nonzero`` False).
+
+        Raises:
+            ParameterError: naming the joint and the quantity.
+        """
+        bad = np.flatnonzero((np.asarray(values) != 0.0) & ~np.asarray(nonzero, dtype=bool))
+        if bad.size:
+            i = int(bad[0])
+            j, k = divmod(i, PARAMS_PER_JOINT)
+            names = ("tx", "ty", "tz", "mass", "cx", "cy", "cz", "Ixx", "Ixy", "Iyy", "Ixz",
+                     "Iyz", "Izz")
+            where = (f"joint {self.joints[j].name!r}, {names[k]}" if j < len(self.joints)
+                     else f"gravity[{i - PARAMS_PER_JOINT * len(self.joints)}]")
+            raise ParameterError(f"{what} has {where} = {values[i]!r}, which the generated code "
+                                 "takes as a structural zero; regenerate the code "
+                                 "(python -m tripod.model.codegen)")
+
     def branches(self) -> list[list[int]]:
         """The joints (0-based) of each subtree hanging from the world, in model order. The mass
         matrix of a fixed-base tree is block-diagonal over these branches."""

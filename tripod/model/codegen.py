@@ -42,6 +42,7 @@ from tripod.model.compiled import (
     PlantLayout,
     ReducedLayout,
     layout,
+    nonzero_masks,
     reduced_layout,
     reduced_model,
     reference_chains,
@@ -83,15 +84,46 @@ def _cholesky_solve(A: ca.SX, B: ca.SX) -> tuple[ca.SX, ca.SX]:
     return ca.horzcat(*cols), pivot
 
 
-def _block_solve(M: ca.SX, B: ca.SX, branches: list[list[int]]) -> tuple[ca.SX, ca.SX]:
-    """M^-1 B for the block-diagonal mass matrix of a fixed-base tree (one block per branch)."""
-    X = ca.SX.zeros(B.shape[0], B.shape[1])
-    pivot = None
-    for br in branches:
-        Xb, pb = _cholesky_solve(M[br, br], B[br, :])
-        X[br, :] = Xb
-        pivot = pb if pivot is None else ca.fmin(pivot, pb)
-    return X, pivot
+def _inv3(A: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """The inverse of a 3x3 matrix by the adjugate, and its determinant."""
+    c0, c1, c2 = ca.cross(A[:, 1], A[:, 2]), ca.cross(A[:, 2], A[:, 0]), ca.cross(A[:, 0], A[:, 1])
+    det = ca.dot(A[:, 0], c0)
+    return ca.vertcat(c0.T, c1.T, c2.T) / det, det
+
+
+def _leg_eliminated_solve(M: ca.SX, f: ca.SX, J: ca.SX, rhs: ca.SX,
+                          branches: list[list[int]]) -> tuple[ca.SX, ca.SX]:
+    """The accelerations of M a = f + J^T lambda, J a = rhs, for the tripod's structure: each
+    loop i (rows 3i..3i+2) ties leg branch i (three joints, block J_i) to the last branch, the
+    node (block N_i); the mass matrix is block-diagonal over the branches.
+
+    The leg's constraint gives a_i = J_i^-1 (rhs_i - N_i a_n) and its equations lambda_i; the
+    node's equations are then the 6x6 symmetric positive definite system
+    (M_n + sum G_i^T M_i G_i) a_n = f_n + sum G_i^T (M_i J_i^-1 rhs_i - f_i), G_i = J_i^-1 N_i,
+    solved by Cholesky. Returns the accelerations and the smallest pivot (its Cholesky pivots and
+    |det J_i|: a leg at its singularity or a degenerate mass matrix give <= 0).
+    """
+    *legs, node = branches
+    if len(legs) * 3 != J.shape[0] or any(len(b) != 3 for b in legs):
+        raise ValueError("the leg elimination needs one 3-joint leg branch per 3-row loop")
+    S, c = M[node, node], f[node]
+    pivot, parts = None, []
+    for i, leg in enumerate(legs):
+        rows = list(range(3 * i, 3 * i + 3))
+        Ji_inv, det = _inv3(J[rows, leg])
+        G = Ji_inv @ J[rows, node]
+        Mi = M[leg, leg]
+        w = Ji_inv @ rhs[rows]
+        S += G.T @ Mi @ G
+        c += G.T @ (Mi @ w - f[leg])
+        parts.append((leg, w, G))
+        pivot = ca.fabs(det) if pivot is None else ca.fmin(pivot, ca.fabs(det))
+    an, p_node = _cholesky_solve(S, c)
+    a = ca.SX.zeros(M.shape[0])
+    a[node] = an
+    for leg, w, G in parts:
+        a[leg] = w - G @ an
+    return a, ca.fmin(pivot, p_node)
 
 
 # ------------------------------------------------------------------------------------------------
@@ -140,7 +172,7 @@ def _loop_rows(tree: SymbolicTree, q, v, p_tree, p_loops, loops) -> tuple[ca.SX,
 
 def plant_accel_function(polar: pin.Model, lay: PlantLayout) -> ca.Function:
     """The CasADi function ``tripod_plant_accel`` (see the module docstring)."""
-    tree = SymbolicTree(polar)
+    tree = SymbolicTree(polar, nonzero_masks()["polar"])
     q, v = ca.SX.sym("q", lay.nq), ca.SX.sym("v", lay.nq)
     u, targets = ca.SX.sym("u", 3), ca.SX.sym("targets", 3)
     p_tree, p_loops = ca.SX.sym("p_tree", lay.n_tree), ca.SX.sym("p_loops", lay.n_loops)
@@ -162,10 +194,7 @@ def plant_accel_function(polar: pin.Model, lay: PlantLayout) -> ca.Function:
     M, b, e, J, drift = terms(qp, vp, p_tree, p_loops)
     kp, kd = pl[12], pl[13]
     rhs = -drift - kd * (J @ vp) - kp * e
-    X, piv1 = _block_solve(M, ca.horzcat(tau - b, J.T), tree.topology.branches())
-    a_free, MiJt = X[:, 0], X[:, 1:]
-    lam, piv2 = _cholesky_solve(J @ MiJt, rhs - J @ a_free)
-    ap = a_free + MiJt @ lam
+    ap, pivot = _leg_eliminated_solve(M, tau - b, J, rhs, tree.topology.branches())
     a = ca.SX.zeros(lay.nq)
     for i_f, i_p in zip(lay.shared_full, lay.shared_polar, strict=True):
         a[i_f] = ap[i_p]
@@ -176,14 +205,14 @@ def plant_accel_function(polar: pin.Model, lay: PlantLayout) -> ca.Function:
     a[lay.z] = ddrho * c - 2.0 * drho * dth * s - rho * ddth * s - rho * dth * dth * c
     a[lay.gamma] = ddth - kd * (v[lay.gamma] - dth) - kp * (q[lay.gamma] - th)
     return ca.Function("tripod_plant_accel", [q, v, u, targets, p_tree, p_loops, pl],
-                       [a, eff, ca.fmin(piv1, piv2)],
+                       [a, eff, pivot],
                        ["q", "v", "u", "targets", "p_tree", "p_loops", "p_plant"],
                        ["a", "efforts", "pivot"])
 
 
 def residual_function(full: pin.Model, lay: PlantLayout) -> ca.Function:
     """The CasADi function ``tripod_residual``: the 9 loop rows and f10 on the full model."""
-    tree = SymbolicTree(full)
+    tree = SymbolicTree(full, nonzero_masks()["full"])
     q = ca.SX.sym("q", lay.nq)
     p_tree, p_loops = ca.SX.sym("p_tree", lay.n_tree_full), ca.SX.sym("p_loops", lay.n_loops)
     e = []
@@ -215,7 +244,7 @@ def reduced_id_function(reduced: pin.Model, lay: ReducedLayout) -> ca.Function:
     lambda_i = J_i^-T (tau_i - e F_i) (e: the rod's row), and the node's rows
     sum_i N_i^T lambda_i = tau_node leave the 3x3 system W F = c with W_:i = N_i^T J_i^-T e.
     """
-    tree = SymbolicTree(reduced)
+    tree = SymbolicTree(reduced, nonzero_masks()["reduced"])
     branches = tree.topology.branches()
     n = reduced.nq
     q, v, a = ca.SX.sym("q", n), ca.SX.sym("v", n), ca.SX.sym("a", n)
@@ -284,7 +313,7 @@ def compensating_function(reduced: pin.Model, lay: ReducedLayout) -> ca.Function
     grid, mid = ca.SX.sym("grid", 9), ca.SX.sym("mid", 9)
     pc = ca.SX.sym("p_ctrl", len(CONTROLLER_CONSTANTS))
     OA, OB, b1, b2, h, r, s = (pc[k] for k in range(len(CONTROLLER_CONSTANTS)))
-    tree = SymbolicTree(reduced)
+    tree = SymbolicTree(reduced, nonzero_masks()["reduced"])
     p_tree, p_loops = ca.SX.sym("p_tree", tree.n_params), ca.SX.sym("p_loops", lay.n_loops)
     xi = ca.SX.sym("xi", 3)
     ddl0 = grid[6:9] + b1 * (grid[3:6] - dl) + b2 * (grid[0:3] - l)
@@ -368,7 +397,17 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true",
                         help="exit 1 if the committed file differs from a fresh generation")
+    parser.add_argument("--stats", action="store_true",
+                        help="print the instruction count of each generated function")
     args = parser.parse_args(argv)
+    if args.stats:
+        polar_c, full_c = reference_chains()
+        for f in (plant_accel_function(polar_c.model, layout()),
+                  residual_function(full_c.model, layout()),
+                  reduced_id_function(reduced_model(), reduced_layout()),
+                  compensating_function(reduced_model(), reduced_layout())):
+            print(f"{f.name()}: {f.n_instructions()} instructions, {f.sz_w()} work doubles")
+        return 0
     if args.check:
         stale = [p for p, text in generate().items() if not p.is_file() or p.read_text() != text]
         for p in stale:

@@ -32,7 +32,7 @@ except ImportError as _exc:  # no compiler at install, or a stale build: the Pyt
 else:
     _IMPORT_ERROR = None
 
-__all__ = ["extension", "unavailable_reason", "PlantRow", "PlantLayout", "PLANT_CONSTANTS",
+__all__ = ["extension", "unavailable_reason", "nonzero_masks", "PlantRow", "PlantLayout", "PLANT_CONSTANTS",
            "ReducedLayout", "ReducedRow", "reduced_layout", "reduced_model", "reduced_inputs",
            "LIMITS", "layout", "polar_chain", "reference_chains", "check_topology",
            "plant_inputs"]
@@ -89,6 +89,25 @@ def reference_chains() -> tuple[ClosedChainModel, ClosedChainModel]:
     """The polar and the full chain of the v1 parameters: the generated code's topology."""
     p = Parameters()
     return polar_chain(p), load_urdf(generate_urdf(p), from_string=True, gravity=(0.0, 0.0, p.g))
+
+
+@functools.lru_cache(maxsize=1)
+def nonzero_masks() -> dict[str, np.ndarray]:
+    """The inputs of each generated tree that may be non-zero: those of the v1 models (the
+    others, such as a massless slider's inertia or a product of inertia, are structural zeros of
+    the generated code), for ``"polar"``, ``"full"`` and ``"reduced"``."""
+    polar, full = reference_chains()
+    red = reduced_model()
+    return {name: TreeTopology(m).parameter_vector(m) != 0.0
+            for name, m in (("polar", polar.model), ("full", full.model), ("reduced", red))}
+
+
+def _tree_vector(model: pin.Model, which: str) -> np.ndarray:
+    """The model's tree parameters, checked against the generated code's structural zeros."""
+    topo = TreeTopology(model)
+    values = topo.parameter_vector(model)
+    topo.check_zeros(values, nonzero_masks()[which], f"the {which} tree")
+    return values
 
 
 @dataclass(frozen=True)
@@ -217,7 +236,7 @@ def reduced_inputs(robot: Tripod) -> ReducedRow:
     for lp in robot.rows.loops:
         for fid in (lp.predecessor_frame, lp.successor_frame):
             offsets += list(m.frames[fid].placement.translation)
-    return ReducedRow(TreeTopology(m).parameter_vector(m), np.asarray(offsets, dtype=float),
+    return ReducedRow(_tree_vector(m, "reduced"), np.asarray(offsets, dtype=float),
                       robot.dynamics.friction[robot.rod_index].copy())
 
 
@@ -287,7 +306,6 @@ def plant_inputs(robot: Tripod, servo: ServoModel, baumgarte: tuple[float, float
     plant = np.array([p.r, p.s, p.u_max, *xi, servo.stall_torque, servo.no_load_speed,
                       servo.band, *servo.kd, kp, kd], dtype=float)
     limits = np.array([p.l_min, p.l_max, servo.half_range, constraint_tolerance, p.l_E])
-    return PlantRow(TreeTopology(polar.model).parameter_vector(polar.model),
-                    _loop_offsets(polar), plant,
-                    TreeTopology(robot.model).parameter_vector(robot.model),
+    return PlantRow(_tree_vector(polar.model, "polar"), _loop_offsets(polar), plant,
+                    _tree_vector(robot.model, "full"),
                     _loop_offsets(robot.chain), limits)

@@ -22,6 +22,7 @@ import pinocchio as pin
 
 from tripod.exceptions import JointLimitError, NonFiniteInputError, ParameterError, PlantStoppedError
 from tripod.model import compiled
+from tripod.model import kinematics as kin
 from tripod.model.robot import Tripod
 from tripod.model.servo import ServoModel
 from tripod.parameters import Parameters
@@ -106,6 +107,13 @@ class PlantRowFactory:
         return compiled.PlantRow(p_tree, np.tile(r.p_loops, (n, 1)), p_plant,
                                  np.tile(r.p_tree_full, (n, 1)), np.tile(r.p_loops_full, (n, 1)),
                                  np.tile(r.limits, (n, 1)))
+
+
+@functools.lru_cache(maxsize=1)
+def _point_indices() -> tuple[np.ndarray, int, int, int]:
+    robot = Tripod("full")
+    return (np.array([robot.index(n) for n in ("x_M", "y_M", "z_M")]), robot.index("gamma"),
+            robot.index("psi"), robot.index("alpha"))
 
 
 @functools.lru_cache(maxsize=8)
@@ -238,16 +246,18 @@ class BatchPlant:
                 leg=None, margin=float(abs(tg[k, j]) - half[k]))
         return u, tg
 
-    def step(self, voltages, servo_targets=None, n_substeps: int = 1) -> np.ndarray:
+    def step(self, voltages, servo_targets=None, n_substeps: int = 1, *,
+             check_stopped: bool = True) -> np.ndarray:
         """Advance every plant by ``n_substeps`` steps of ``dt``, voltages (N, 3) V and servo
         targets (N, 3) rad (``None``: keep) held. Returns the event codes (N,) int32
         (0: running; k: ``EVENT_KINDS[k - 1]``, see :meth:`events`).
 
         Raises:
             NonFiniteInputError, ValueError, JointLimitError: a bad command (names the plant).
-            PlantStoppedError: a plant stopped by an earlier event (reset it first).
+            PlantStoppedError: a plant stopped by an earlier event (reset it first), unless
+                ``check_stopped`` is False: then the stopped plants are left as they are.
         """
-        if np.any(self.event):
+        if check_stopped and np.any(self.event):
             k = int(np.argmax(self.event != 0))
             raise PlantStoppedError(f"plant {k} stopped at t = {self.event_real[k, 0]:.4f} s "
                                     f"({self.events()[k]}); reset it first")
@@ -290,3 +300,11 @@ class BatchPlant:
     def length_rates(self) -> np.ndarray:
         """True rod speeds (N, 3), m/s."""
         return self.v[:, self._rod].copy()
+
+    def point_E(self, index=slice(None)) -> np.ndarray:
+        """True position of E of the plants ``index`` (k, 3), m: M + l_E times the gripper axis
+        (:func:`tripod.model.kinematics.gripper_axis`), as :meth:`tripod.sim.Plant.point_E`."""
+        iM, ig, ipsi, ial = _point_indices()
+        q = self.q[index]
+        axis = kin.gripper_axis(q[..., ig] + q[..., ipsi], q[..., ial])
+        return q[..., iM] + self.rows.limits[index][..., 4:5] * axis

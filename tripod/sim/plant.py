@@ -48,7 +48,7 @@ from tripod.model.polar import PolarForwardDynamics
 from tripod.model.robot import Tripod
 from tripod.model.servo import ServoModel
 from tripod.sim import events as ev
-from tripod.sim.batch import BatchPlant
+from tripod.sim.batch import BatchPlant, PlantRowFactory
 from tripod.sim.conditions import plant_parameters
 from tripod.sim.events import PlantEvent
 
@@ -123,6 +123,8 @@ class Plant:
                  friction_scale: float = 1.0, seed: int | None = None,
                  servo: ServoModel | None = None, backend: str = "auto"):
         nominal = robot if robot is not None else Tripod("full")
+        self._nominal = nominal
+        self._factory: PlantRowFactory | None = None
         params = plant_parameters(nominal.params, payload_mass=payload_mass,
                                   friction_scale=friction_scale)
         self.robot = nominal if params is nominal.params else Tripod(nominal.variant, params=params)
@@ -147,6 +149,7 @@ class Plant:
             if not (math.isfinite(val) and val >= 0.0):
                 raise ParameterError(f"{name} must be finite and >= 0, got {val!r}")
         self.sensor_noise_std = float(sensor_noise_std)
+        self._rate_noise_derived = rate_noise_std is None
         self.rate_noise_std = (math.sqrt(2.0) * self.sensor_noise_std / RATE_NOISE_WINDOW
                                if rate_noise_std is None else float(rate_noise_std))
         self.seed = seed
@@ -191,6 +194,38 @@ class Plant:
             _warn_python_fallback(reason)
             return "python"
         return "compiled"
+
+    def set_condition(self, *, payload_mass: float | None = None, friction_scale: float = 1.0,
+                      sensor_noise_std: float | None = None) -> None:
+        """Change the plant's payload, friction and sensor noise without rebuilding it (the
+        compiled backend only: its numbers are a row, :class:`~tripod.sim.PlantRowFactory`).
+
+        The arguments mean what they mean for the constructor, relative to the robot the plant
+        was built on; ``sensor_noise_std=None`` keeps the noise (and the rate noise follows the
+        differenced-potentiometer rule when it was not given explicitly). The state is kept;
+        call :meth:`reset` next. With this backend :attr:`robot` stays the nominal model
+        (kinematics only), :attr:`params` are the plant's true parameters.
+
+        Raises:
+            ParameterError: the Python backend (build a new Plant), or a bad value.
+        """
+        if self._batch is None:
+            raise ParameterError("set_condition needs the compiled backend; with the Python "
+                                 "plant build a new Plant(payload_mass=..., friction_scale=...)")
+        if self._factory is None:
+            self._factory = PlantRowFactory(self._nominal.params, self.servo, self.baumgarte,
+                                            CONSTRAINT_EVENT_TOLERANCE)
+        self.params = plant_parameters(self._nominal.params, payload_mass=payload_mass,
+                                       friction_scale=friction_scale)
+        mass = self._nominal.params.m_w if payload_mass is None else payload_mass
+        self._batch.set_rows(0, self._factory.rows([mass], [friction_scale]))
+        if sensor_noise_std is not None:
+            val = float(sensor_noise_std)
+            if not (math.isfinite(val) and val >= 0.0):
+                raise ParameterError(f"sensor_noise_std must be finite and >= 0, got {val!r}")
+            self.sensor_noise_std = val
+            if self._rate_noise_derived:
+                self.rate_noise_std = math.sqrt(2.0) * val / RATE_NOISE_WINDOW
 
     # --- state --------------------------------------------------------------------------
     def reset(self, q, v, *, seed: int | None = None) -> None:
