@@ -27,7 +27,7 @@ venv: $(STAMP)
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/pip install $(TORCH_PIN)
-	$(BIN)/pip install -e '.[rl,dev,mujoco]'
+	$(BIN)/pip install -e '.[rl,dev,mujoco,sweep]'
 	touch $@
 
 demo: demo-forces demo-figures demo-control

@@ -1,13 +1,15 @@
 """Tracking benchmark: every controller under every condition of docs/conventions.md section 6.
 
     python benchmarks/tracking.py [--quick] [--json PATH] [--guard] [--jobs N] [--episodes N]
-                                  [--seed S] [--extras-json PATH]
+                                  [--seed S] [--control-dt T ...] [--extras-json PATH]
 
-The packaging move (docs/conventions.md section 4) at 1 kHz control on the full plant
-(:class:`tripod.sim.Plant`: RK4, 1 ms, Baumgarte), for each controller of
-:data:`tripod.benchmarking.CONTROLLERS` on the same episodes (:func:`tripod.benchmarking.episodes`,
-fixed seed). Prints a Markdown table (RMS and max error of E in mm, peak |F|, peak |u|, limit
-violations, failures); ``--json`` writes the rows (a list of dicts with at least the keys of
+The packaging move (docs/conventions.md section 4) on the full plant (:class:`tripod.sim.Plant`:
+RK4, 1 ms, Baumgarte), for each controller of :data:`tripod.benchmarking.CONTROLLERS` on the
+same **test** episodes (:func:`tripod.benchmarking.episodes`, ``split="test"``), at each control
+period of ``--control-dt`` (default 1 ms; the full run adds 10 ms, the env's period). Prints a
+Markdown table per period (RMS error of E: mean, IQM with its 95 % bootstrap interval, worst
+episode; max error in mm, peak |F|, peak |u|, limit violations, failures; the nominal condition
+as its one episode); ``--json`` writes the rows (a list of dicts with at least the keys of
 :data:`tripod.benchmarking.ROW_KEYS`).
 
 * ``--quick`` (CI): 1 nominal episode (the nominal condition is deterministic) and 2 of each
@@ -49,23 +51,20 @@ FULL_EPISODES = 20
 GUARD_CONTROLLER = "compensating-full"
 
 _controllers: dict[str, Any] = {}  # per worker process: tables are tabulated once per controller
-
-
-def _controller(name: str):
-    if name not in _controllers:
-        _controllers[name] = bm.make_controller(name)
-    return _controllers[name]
+                                  # and period
 
 
 def _run_cell(controller: str, condition: str, specs: list[bm.EpisodeSpec], motion: str | None,
-              plant: str = "compiled") -> tuple[str, str, list[dict[str, Any]], float, str | None]:
+              plant: str = "compiled", control_dt: float = 1e-3
+              ) -> tuple[str, str, list[dict[str, Any]], float, str | None, float]:
     """Run the episodes of one table cell on the ``plant`` backend; returns its scores and the
     CPU time, s."""
     cpu0 = time.process_time()
     traj = bm.motions()[motion] if motion else PackagingParabola.from_params()
-    scores = [bm.run_spec(spec, _controller(controller), traj, backend=plant)[1]
+    ctrl = _controller_at(controller, control_dt)
+    scores = [bm.run_spec(spec, ctrl, traj, backend=plant, control_dt=control_dt)[1]
               for spec in specs]
-    return controller, condition, scores, time.process_time() - cpu0, motion
+    return controller, condition, scores, time.process_time() - cpu0, motion, control_dt
 
 
 def _cells(quick: bool, n: int, seed: int) -> list[tuple[str, str, list, None]]:
@@ -78,18 +77,29 @@ def _cells(quick: bool, n: int, seed: int) -> list[tuple[str, str, list, None]]:
     return cells
 
 
+def _controller_at(name: str, control_dt: float):
+    key = f"{name}@{control_dt}"
+    if key not in _controllers:
+        _controllers[key] = bm.make_controller(name, control_dt=control_dt)
+    return _controllers[key]
+
+
 def _run(cells, jobs: int, plant: str = "compiled"):
+    """Run cells ``(controller, condition, specs, motion[, control_dt])``."""
     if jobs <= 1:
-        return [_run_cell(*c, plant) for c in cells]
+        return [_run_cell(*c[:4], plant, *c[4:]) for c in cells]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(_run_cell, *c, plant) for c in cells]
+        futures = [pool.submit(_run_cell, *c[:4], plant, *c[4:]) for c in cells]
         return [f.result() for f in futures]
 
 
-def ablations(seed: int = 0, n_noise: int = 4) -> list[dict[str, Any]]:
+def ablations(seed: int | None = None, n_noise: int = 4, n_payload: int = 8
+              ) -> list[dict[str, Any]]:
     """The design choices of docs/tracking.md, one at a time, for the compensating controller
     (full model) on the packaging move: hold compensation, control period, servo feed-forward,
-    and the rate-sensor noise behind the ``noise`` condition."""
+    the rate-sensor noise behind the ``noise`` condition, and the hold prediction's
+    discretisation at 1, 5 and 10 ms on the payload condition (tripod 0.1's "commanded" against
+    the "programmed" one)."""
     move = PackagingParabola.from_params()
     nominal = bm.episodes("nominal", 1, seed)
     noise = bm.episodes("noise", n_noise, seed)
@@ -99,7 +109,8 @@ def ablations(seed: int = 0, n_noise: int = 4) -> list[dict[str, Any]]:
         scores = [bm.run_spec(s, ctrl, move, control_dt=control_dt, **plant_kwargs)[1]
                   for s in specs]
         cond = "noise" if specs is noise else "nominal"
-        rows.append({"variant": label, **bm.aggregate("compensating-full", cond, scores)})
+        rows.append({"variant": label, **bm.aggregate("compensating-full", cond, scores,
+                                                        control_dt=control_dt)})
 
     add("as benchmarked (hold compensation, 1 ms)", CompensatingController("full"), nominal)
     add("no hold compensation", CompensatingController("full", hold_compensation=False), nominal)
@@ -110,23 +121,22 @@ def ablations(seed: int = 0, n_noise: int = 4) -> list[dict[str, Any]]:
     add("servo feed-forward 'none'", CompensatingController("full", servo_feedforward="none"), nominal)
     for rate, label in ((0.0, "0"), (1.4e-3, "1.4 mm/s"), (None, "14 mm/s (benchmark)")):
         add(f"noise 0.1 mm, rate noise {label}", CompensatingController("full"), noise, rate_noise_std=rate)
+    payload = bm.episodes("payload", n_payload, seed)
+    for hold in ("commanded", "programmed"):
+        for T in (1e-3, 5e-3, 1e-2):
+            scores = [bm.run_spec(s, CompensatingController("full", control_dt=T,
+                                                            hold_compensation=hold),
+                                  move, control_dt=T)[1] for s in payload]
+            rows.append({"variant": f"hold prediction '{hold}', control period {T * 1e3:g} ms",
+                         **bm.aggregate("compensating-full", "payload", scores, control_dt=T)})
     return rows
-
-
-def _json_safe(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    if isinstance(x, dict):
-        return {k: _json_safe(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_json_safe(v) for v in x]
-    return x
 
 
 def guard(rows: list[dict[str, Any]]) -> list[str]:
     """The guard's complaints (empty: pass)."""
     problems = []
-    nominal = [r for r in rows if r["controller"] == GUARD_CONTROLLER and r["condition"] == "nominal"]
+    nominal = [r for r in rows if r["controller"] == GUARD_CONTROLLER and r["condition"] == "nominal"
+               and r.get("control_dt", 1e-3) == 1e-3]
     if not nominal:
         return [f"no {GUARD_CONTROLLER} nominal row"]
     rms = nominal[0]["rms_mm"]
@@ -155,7 +165,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--episodes", type=int, default=None, metavar="N",
                         help=f"episodes per random condition (default {QUICK_EPISODES} quick, "
                         f"{FULL_EPISODES} full)")
-    parser.add_argument("--seed", type=int, default=0, help="benchmark seed (default 0)")
+    parser.add_argument("--seed", type=int, default=None,
+                        help=f"benchmark seed (default: the test set's, {bm.SEEDS['test']})")
+    parser.add_argument("--control-dt", type=float, nargs="+", default=None, metavar="T",
+                        help="control periods, s (default 0.001; the full run 0.001 0.01)")
     parser.add_argument("--plant", choices=("compiled", "python"), default="compiled",
                         help="plant backend: the compiled one (default) or the Python reference")
     parser.add_argument("--jobs", type=int, default=min(os.cpu_count() or 1, 8), metavar="N",
@@ -166,10 +179,10 @@ def _parser() -> argparse.ArgumentParser:
 def _collect(results) -> tuple[list[dict], list[dict], float, int]:
     """(condition rows, motion rows, CPU seconds, episodes) of the run cells."""
     rows, motion_rows, cpu, n_episodes = [], [], 0.0, 0
-    for controller, condition, scores, cpu_s, motion in results:
+    for controller, condition, scores, cpu_s, motion, control_dt in results:
         cpu += cpu_s
         n_episodes += len(scores)
-        row = bm.aggregate(controller, condition, scores)
+        row = bm.aggregate(controller, condition, scores, control_dt=control_dt)
         row["cpu_s_per_episode"] = cpu_s / max(len(scores), 1)
         if motion:
             row["motion"] = motion
@@ -177,7 +190,8 @@ def _collect(results) -> tuple[list[dict], list[dict], float, int]:
         else:
             rows.append(row)
     order = {c: k for k, c in enumerate(bm.ALL_CONDITIONS)}
-    rows.sort(key=lambda r: (order[r["condition"]], bm.CONTROLLERS.index(r["controller"])))
+    rows.sort(key=lambda r: (r["control_dt"], order[r["condition"]],
+                             bm.CONTROLLERS.index(r["controller"])))
     return rows, motion_rows, cpu, n_episodes
 
 
@@ -223,7 +237,7 @@ def _print_ablations(seed: int) -> list[dict]:
 def _write_json(path_text: str, obj: Any) -> None:
     path = Path(path_text)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(_json_safe(obj), indent=1) + "\n")
+    path.write_text(json.dumps(bm.json_safe(obj), indent=1) + "\n")
 
 
 def _check_guard(rows: list[dict]) -> int:
@@ -247,16 +261,22 @@ def main(argv: list[str] | None = None) -> int:
     if n < 1 or args.jobs < 1:
         parser.error("--episodes and --jobs must be >= 1")
 
+    dts = args.control_dt or ([1e-3] if args.quick else [1e-3, 1e-2])
+    if any(not (dt > 0 and math.isfinite(dt)) for dt in dts):
+        parser.error("--control-dt must be periods > 0 s")
     wall0 = time.perf_counter()
-    cells = _cells(args.quick, n, args.seed)
+    cells = [(*c, dt) for dt in dts for c in _cells(args.quick, n, args.seed)]
     if not args.quick:
         cells += [(controller, "nominal", bm.episodes("nominal", 1, args.seed), motion)
                   for motion in bm.motions() for controller in bm.CONTROLLERS]
     rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs, args.plant))
     mode = "quick" if args.quick else "full"
-    print(f"## Tracking benchmark ({mode}: packaging move, 1 kHz, seed {args.seed}, "
-          f"{args.plant} plant)\n")
-    print(bm.markdown_table(rows))
+    seed = bm.SEEDS["test"] if args.seed is None else args.seed
+    for dt in dts:
+        print(f"## Tracking benchmark ({mode}: packaging move, control period "
+              f"{dt * 1e3:g} ms, test episodes, seed {seed}, {args.plant} plant)\n")
+        print(bm.markdown_table([r for r in rows if r["control_dt"] == dt]))
+        print()
     drift_rows, ablation_rows = [], []
     if not args.quick:
         _print_motions(motion_rows)

@@ -42,6 +42,9 @@ __all__ = [
 
 #: Action modes of :class:`PackagingEnv`.
 ACTION_MODES = ("voltage", "residual")
+#: The discretisation of the residual mode's compensating controller in v0: tripod 0.1's
+#: (``tripod.control.compensating.held_law``), kept so that v0's dynamics do not change.
+V0_HOLD = "commanded"
 #: Steps of the default episode: tau = 3.2 s at control_dt = 10 ms.
 DEFAULT_MAX_EPISODE_STEPS = 320
 
@@ -374,7 +377,8 @@ class PackagingEnv(gym.Env):
         """The compensating controller of the residual mode (created on first use)."""
         if self.controller is None:
             self.controller = CompensatingController(model_variant="reduced",
-                                                     control_dt=self.control_dt)
+                                                     control_dt=self.control_dt,
+                                                     hold_compensation=V0_HOLD)
             self.controller.reset(self.trajectory)
         return self.controller
 
@@ -420,7 +424,7 @@ class PackagingEnv(gym.Env):
         if self._compiled_controller is None and self.plant_backend != "python" and (
                 compiled.extension() is not None):
             self._compiled_controller = BatchCompensatingController(
-                self.trajectory, control_dt=self.control_dt)
+                self.trajectory, control_dt=self.control_dt, hold_compensation=V0_HOLD)
         if self._compiled_controller is not None:
             kin.as_finite_vector(l_meas, "l_meas", 3)
             kin.as_finite_vector(dl_meas, "dl_meas", 3)

@@ -16,25 +16,38 @@ from typing import Any
 import numpy as np
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
+from envs.packaging_v1 import PackagingV1VectorEnv
 from envs.vector import PackagingVectorEnv
 
-__all__ = ["SB3PackagingVecEnv"]
+__all__ = ["SB3PackagingVecEnv", "VECTOR_ENVS"]
+
+#: The vector env of each env id.
+VECTOR_ENVS = {"tripod/Packaging-v0": PackagingVectorEnv,
+               "tripod/Packaging-v1": PackagingV1VectorEnv}
 
 
 class SB3PackagingVecEnv(VecEnv):
-    """``tripod/Packaging-v0`` x ``num_envs`` as an SB3 ``VecEnv`` (one compiled call per step).
+    """``tripod/Packaging-v0`` or ``-v1`` x ``num_envs`` as an SB3 ``VecEnv`` (one compiled call
+    per step).
 
     Args:
         num_envs: Number of sub-envs.
+        env_id: One of :data:`VECTOR_ENVS`.
         seed: Seed of the first reset (sub-env i gets ``seed + i``); ``None`` for entropy.
         threads: Threads of the compiled plant and controller.
-        **env_kwargs: The arguments of :class:`envs.packaging.PackagingEnv`.
+        **env_kwargs: The arguments of the env (:class:`envs.packaging.PackagingEnv`,
+            :class:`envs.packaging_v1.PackagingV1VectorEnv`).
+
+    Raises:
+        ValueError: an env id without a vector env.
     """
 
-    def __init__(self, num_envs: int, *, seed: int | None = None, threads: int = 1,
-                 **env_kwargs: Any):
-        self.venv = PackagingVectorEnv(num_envs, autoreset_mode="same_step", threads=threads,
-                                       **env_kwargs)
+    def __init__(self, num_envs: int, *, env_id: str = "tripod/Packaging-v0",
+                 seed: int | None = None, threads: int = 1, **env_kwargs: Any):
+        if env_id not in VECTOR_ENVS:
+            raise ValueError(f"env_id must be one of {sorted(VECTOR_ENVS)}, got {env_id!r}")
+        self.venv = VECTOR_ENVS[env_id](num_envs, autoreset_mode="same_step", threads=threads,
+                                        **env_kwargs)
         super().__init__(num_envs, self.venv.single_observation_space,
                          self.venv.single_action_space)
         self._seed = seed

@@ -31,6 +31,7 @@ from gymnasium.vector.utils import batch_space
 from envs.packaging import (
     _ACTION_TOL,
     DEFAULT_MAX_EPISODE_STEPS,
+    V0_HOLD,
     PackagingEnv,
     observations,
     reward_terms,
@@ -76,7 +77,7 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
         if autoreset_mode not in AUTORESET_MODES:
             raise ParameterError(f"autoreset_mode must be one of {sorted(AUTORESET_MODES)}, "
                                  f"got {autoreset_mode!r}")
-        self.cfg = cfg = PackagingEnv(**env_kwargs, plant_backend="compiled")
+        self.cfg = cfg = self._make_config(**env_kwargs, plant_backend="compiled")
         self.num_envs = n = int(num_envs)
         self.max_episode_steps = int(max_episode_steps)
         self.autoreset_mode = AUTORESET_MODES[autoreset_mode]
@@ -91,10 +92,12 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
                                 dt=cfg.physics_dt, threads=threads)
         self.controller = (BatchCompensatingController(cfg.trajectory, cfg.params,
                                                        control_dt=cfg.control_dt,
+                                                       hold_compensation=V0_HOLD,
                                                        servo=self._factory.servo,
                                                        threads=threads)
                            if cfg.action_mode == "residual" else None)
-        q0, v0, _ = Tripod("full", params=cfg.params).state_from_point(
+        self.robot = Tripod("full", params=cfg.params)
+        q0, v0, _ = self.robot.state_from_point(
             cfg.trajectory.start, np.zeros(3), np.zeros(3))  # the programmed start, at rest
         self._q0, self._v0 = q0, v0
         self._rod = np.array(reduced_layout().rods)  # the rods' coordinates, in both models
@@ -105,6 +108,10 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
         self._noise = np.zeros((n, self.max_episode_steps + 2, 6))
         self._autoreset = np.zeros(n, dtype=bool)
         self.episodes: list[Any] = [None] * n
+
+    def _make_config(self, **env_kwargs: Any) -> PackagingEnv:
+        """The single env whose arguments, spaces, tables and draws the vector env uses."""
+        return PackagingEnv(**env_kwargs)
 
     # ---- reset ------------------------------------------------------------------------------
     def reset(self, *, seed: int | list[int | None] | None = None,
@@ -206,6 +213,7 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
         restart = np.flatnonzero(self._autoreset)
         self._reset_envs(restart)
         live = ~self._autoreset
+        e_before = self._e_l()
         u, targets, bad = self._command(a)
         reason = np.full(self.num_envs, None, dtype=object)
         reason[bad & live] = "controller: no regular pose for the readings"
@@ -214,8 +222,9 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
         self.k[live] += 1
         err = self._termination(live, reason)
         terminated = live & (reason != None)  # noqa: E711 -- elementwise on an object array
-        terms = reward_terms(self.cfg, a, self.prev_action, u, err, terminated, self.k)
+        terms = self._rewards(a, u, err, terminated)
         reward = np.where(live, sum(terms), 0.0)
+        self._after_step(a, live, e_before)
         self.prev_action[live] = a[live]
         truncated = live & (self.k >= self.max_episode_steps)  # as gymnasium's TimeLimit
         done = terminated | truncated
@@ -229,9 +238,20 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
             self._reset_envs(np.flatnonzero(done))
             obs = self._obs()
             self._autoreset[:] = False
-        else:
+        elif self.autoreset_mode == AutoresetMode.NEXT_STEP:
             self._autoreset = done
         return obs, reward, terminated, truncated, infos
+
+    def _e_l(self) -> np.ndarray:
+        """The length errors l_pr - l_meas (N, 3), m, of the current readings (unused here)."""
+        return np.zeros((self.num_envs, 3))
+
+    def _rewards(self, a: np.ndarray, u: np.ndarray, err: np.ndarray, terminated: np.ndarray):
+        """The four reward terms (N,) of a step (:func:`envs.packaging.reward_terms`)."""
+        return reward_terms(self.cfg, a, self.prev_action, u, err, terminated, self.k)
+
+    def _after_step(self, a: np.ndarray, live: np.ndarray, e_before: np.ndarray) -> None:
+        """Per-step bookkeeping of subclasses (the v1 history); nothing here."""
 
     def _hold(self, u: np.ndarray, targets: np.ndarray, running: np.ndarray,
               reason: np.ndarray) -> None:

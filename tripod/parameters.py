@@ -31,8 +31,9 @@ class ParameterInfo:
         unit: SI unit, as printed in reports.
         source: ``"paper"`` or ``"assumption"``.
         description: What the parameter is.
-        low: Smallest valid value (inclusive).
+        low: Smallest valid value (inclusive, unless ``low_open``).
         high: Largest valid value (inclusive).
+        low_open: ``low`` itself is excluded (a value must exceed it).
     """
 
     unit: str
@@ -40,12 +41,22 @@ class ParameterInfo:
     description: str
     low: float = 0.0
     high: float = math.inf
+    low_open: bool = False
+
+    def admits(self, value: float) -> bool:
+        """Whether ``value`` lies in the valid range."""
+        above = value > self.low if self.low_open else value >= self.low
+        return above and value <= self.high
+
+    def range_text(self) -> str:
+        """The valid range, e.g. ``(0, inf]`` or ``[0.001, 10]``."""
+        return f"{'(' if self.low_open else '['}{self.low}, {self.high}]"
 
 
 def _p(default: float, unit: str, source: str, description: str, low: float = 0.0,
-       high: float = math.inf) -> Any:
+       high: float = math.inf, *, low_open: bool = False) -> Any:
     return field(default=default, metadata={"info": ParameterInfo(unit, source, description,
-                                                                  low, high)})
+                                                                  low, high, low_open)})
 
 
 @dataclass(frozen=True)
@@ -69,7 +80,10 @@ class Parameters:
     I_k: float = _p(0.683, "kg m^2", "paper",
                     "housing transverse moment of inertia about its pivot (axial: 0)", 0.0, 1e3)
     I_r: float = _p(1.027, "kg m^2", "paper",
-                    "rod transverse central moment of inertia (axial: 0)", 0.0, 1e3)
+                    "rod transverse central moment of inertia (axial: 0); implausible as printed: "
+                    "a uniform 6.3 kg rod with it would be 1.40 m long, against l0 = 0.85 m "
+                    "(whose uniform rod has 0.379 kg m^2); kept as the paper gives it",
+                    0.0, 1e3)
     xi: float = _p(100.0, "N s/m", "assumption", "viscous friction coefficient of each rod", 0.0, 1e6)
     cardan_limit: float = _p(math.radians(60.0), "rad", "assumption",
                              "range of each Cardan angle phi_i, delta_i: [-limit, +limit]",
@@ -99,11 +113,16 @@ class Parameters:
     u_max: float = _p(24.0, "V", "assumption", "actuator voltage limit", 1e-6, 1e4)
     servo_torque: float = _p(3.5, "N m", "paper", "gripper servo torque limit", 1e-6, 1e4)
     servo_speed: float = _p(2.8, "rad/s", "paper", "gripper servo speed limit", 1e-6, 1e3)
-    servo_range: float = _p(math.pi, "rad", "paper", "gripper servo range (180 deg), centred on 0",
-                            1e-3, 2 * math.pi)
+    servo_range: float = _p(math.pi, "rad", "paper",
+                            "gripper servo range (180 deg, the paper's); centring it on 0 is an "
+                            "assumption (the paper gives no zero)", 1e-3, 2 * math.pi)
     # --- control and task ----------------------------------------------------------------------
-    b1: float = _p(40.0, "1/s", "assumption", "rate gain b_i1 of (19)-(20)", 0.0, 1e5)
-    b2: float = _p(400.0, "1/s^2", "assumption", "position gain b_i2 of (19)-(20)", 0.0, 1e8)
+    b1: float = _p(40.0, "1/s", "assumption",
+                   "rate gain b_i1 of (19)-(20) (the paper: a positive constant)", 0.0, 1e5,
+                   low_open=True)
+    b2: float = _p(400.0, "1/s^2", "assumption",
+                   "position gain b_i2 of (19)-(20) (the paper: a positive constant)", 0.0, 1e8,
+                   low_open=True)
     tau: float = _p(3.2, "s", "assumption", "duration of the packaging move", 1e-3, 1e4)
     g: float = _p(9.81, "m/s^2", "assumption", "gravity, along +z (z points down)", 0.0, 100.0)
     x0: float = _p(0.0347, "m", "paper", "packaging start x_M", -10.0, 10.0)
@@ -120,10 +139,10 @@ class Parameters:
                 raise ParameterError(f"parameter {f.name!r} must be a real number, got {value!r}")
             if not math.isfinite(value):
                 raise ParameterError(f"parameter {f.name!r} must be finite, got {value!r}")
-            if not info.low <= value <= info.high:
+            if not info.admits(value):
                 raise ParameterError(
                     f"parameter {f.name!r} = {value!r} {info.unit} is outside its valid range "
-                    f"[{info.low}, {info.high}] {info.unit}"
+                    f"{info.range_text()} {info.unit}"
                 )
             object.__setattr__(self, f.name, float(value))
         central = self.I_k - self.m_housing * (self.l0 / 2) ** 2

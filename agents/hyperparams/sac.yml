@@ -22,3 +22,26 @@ tripod/Packaging-v0:
   ent_coef: auto
   policy_kwargs:
     net_arch: [64, 64]
+
+# tripod/Packaging-v1: the residual on the best classical controller of the tuning (base), the
+# env's own randomisation (payload, friction, noise including zero). 8 batched sub-envs, two
+# gradient steps per 8 transitions (replay ratio 1/4), evaluated on validation episodes.
+tripod/Packaging-v1:
+  n_timesteps: 200000
+  policy: MlpPolicy
+  n_envs: 8
+  normalize: false
+  env_kwargs:
+    action_mode: residual
+    base: dob
+  learning_rate: 0.0003
+  buffer_size: 200000
+  batch_size: 256
+  learning_starts: 2000
+  gamma: 0.98
+  tau: 0.02
+  train_freq: 1
+  gradient_steps: 2
+  ent_coef: auto
+  policy_kwargs:
+    net_arch: [256, 256]

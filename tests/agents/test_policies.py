@@ -26,11 +26,13 @@ from agents.policies import (
     LearnedPolicy,
     Policy,
     PolicyController,
+    PolicyControllerV1,
     aggregate,
     baseline_policies,
     score_policy,
 )
 from envs.packaging import PackagingEnv
+from envs.packaging_v1 import PackagingV1VectorEnv
 from tripod.benchmarking import CONTROLLERS, ROW_KEYS, episodes, make_controller, run_spec
 from tripod.exceptions import ParameterError
 
@@ -47,7 +49,7 @@ class _FeedbackModel:
     def __init__(self):
         self.seen: list[np.ndarray] = []
 
-    def predict(self, obs, deterministic=True):
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
         assert deterministic
         self.seen.append(np.array(obs))
         a = 0.5 * obs[0:3] + 0.2 * obs[3:6] + 0.1 * obs[16:19]
@@ -109,14 +111,14 @@ def test_controller_policy_scores_equal_run_spec():
     of tripod.benchmarking.run_spec with that controller at that period, and the row is their
     aggregate."""
     pol = ControllerPolicy("compensating-reduced", 0.01)
-    row, per = score_policy(pol, "all", n_episodes=2, seed=0)
-    specs = episodes("all", 2, 0)
+    row, per = score_policy(pol, "combined", n_episodes=2, seed=0)
+    specs = episodes("combined", 2, 0)
     assert len(per) == 2
     for spec, got in zip(specs, per, strict=True):
         _, ref = run_spec(spec, make_controller("compensating-reduced", control_dt=0.01),
                           control_dt=0.01)
         assert got == ref
-    assert row == aggregate(pol.name, "all", per)
+    assert row == aggregate(pol.name, "combined", per, control_dt=0.01)
     assert row["controller"] == "compensating-reduced@10ms" and row["episodes"] == 2
     assert set(ROW_KEYS) <= set(row)
 
@@ -126,7 +128,7 @@ def test_controller_policy_scores_equal_run_spec():
 def test_policy_controller_behaves_as_the_env(mode):
     """A policy run by run_spec through PolicyController tracks E exactly as the env driven by the
     same policy (same observations, same voltages, same servo targets)."""
-    spec = episodes("all", 1, 0)[0]
+    spec = episodes("combined", 1, 0)[0]
     model = _FeedbackModel()
     log, score = run_spec(spec, PolicyController(model, PackagingEnv(action_mode=mode)),
                           control_dt=0.01)
@@ -234,5 +236,40 @@ def test_bad_run_folders_raise(tmp_path):
     run = tmp_path / "dqn"
     run.mkdir()
     (run / "config.yml").write_text(yaml.safe_dump({"algo": "dqn", "env_kwargs": {}}))
-    with pytest.raises(KeyError, match="dqn"):
+    with pytest.raises(ValueError, match="dqn"):
         LearnedPolicy(run)
+
+
+class _TanhModel:
+    """A deterministic stand-in for an SB3 model of the v1 observation: tanh of a fixed linear
+    map, so that every entry (history, integral, base voltage) moves the action."""
+
+    def __init__(self, dim: int):
+        self.W = 0.3 * np.random.default_rng(0).standard_normal((3, dim))
+
+    def predict(self, obs, state=None, episode_start=None, deterministic=True):
+        o = np.asarray(obs, dtype=float).reshape(-1, self.W.shape[1])
+        return np.tanh(o @ self.W.T).astype(np.float32), state
+
+
+@pytest.mark.parametrize("base", ["integral", "dob"])
+def test_v1_policy_controller_behaves_as_the_v1_env(base):
+    """PolicyControllerV1 in run_spec and the v1 vector env driven by the same policy on the
+    same (combined, test) episode: the error of E agrees after every step within 1e-9 m (the
+    observations are built by the same code from readings equal to round-off; the Python and
+    compiled plants agree to ~1e-13 m)."""
+    pytest.importorskip("tripod.model._ctripod")
+    spec = episodes("combined", 1)[0]
+    env = PackagingV1VectorEnv(1, base=base)
+    model = _TanhModel(env.single_observation_space.shape[0])
+    obs, _ = env.reset(options={"episodes": [spec]})
+    errs = []
+    for _ in range(320):
+        a, _ = model.predict(obs)
+        obs, _, term, _, info = env.step(a)
+        errs.append(info["tracking_error"][0])
+        assert not term[0]
+    ctrl = PolicyControllerV1(model, {"base": base})
+    log, _ = run_spec(spec, ctrl, control_dt=0.01)
+    np.testing.assert_allclose(log.error_E[1:], errs, rtol=0, atol=1e-9)
+    assert max(errs) > 1e-4  # the policy does move the legs (not the base's error alone)

@@ -17,7 +17,7 @@ pytestmark = pytest.mark.skipif(cm.extension() is None,
 MOVE = PackagingParabola.from_params(Parameters())
 
 
-@pytest.mark.parametrize("hold", [True, False])
+@pytest.mark.parametrize("hold", [True, "commanded", False])
 @pytest.mark.parametrize("control_dt", [0.01, 0.001])
 def test_batch_equals_the_python_controller(hold, control_dt):
     """64 plants at random steps, readings 1 mm / 10 mm/s off the programme: voltages within

@@ -27,8 +27,9 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import envs
-from envs.packaging import OBSERVATION_NAMES, OBSERVATION_SCALES, PackagingEnv
-from tripod.benchmarking import episodes, make_controller, run_spec
+from envs.packaging import OBSERVATION_NAMES, OBSERVATION_SCALES, V0_HOLD, PackagingEnv
+from tripod.benchmarking import episodes, run_spec
+from tripod.control import CompensatingController
 from tripod.exceptions import NonFiniteInputError
 
 #: The recorded rollouts (see the module docstring).
@@ -137,7 +138,7 @@ def test_domain_randomisation_draws_from_np_random():
 def test_reset_options_replay_benchmark_episode():
     """reset(options={'episode': spec}) fixes the episode whatever the env seed; unknown options
     are refused."""
-    spec = episodes("all", 2, 0)[1]          # payload, friction and noise (its own noise seed)
+    spec = episodes("combined", 2, 0)[1]          # payload, friction and noise (its own noise seed)
     env = PackagingEnv(randomize_payload=True)
     _, info = env.reset(seed=99, options={"episode": spec})
     ep = info["episode_options"]
@@ -251,9 +252,9 @@ def test_random_action_soak():
 def test_env_replays_benchmark_episode_exactly():
     """Residual mode with zero action is the compensating controller at 10 ms: the env's error
     of E equals that of ``tripod.benchmarking.run_spec`` on the same spec (noise included)."""
-    spec = episodes("all", 1, 0)[0]
-    log, _ = run_spec(spec, make_controller("compensating-reduced", control_dt=0.01),
-                      control_dt=0.01)
+    spec = episodes("combined", 1, 0)[0]
+    log, _ = run_spec(spec, CompensatingController("reduced", control_dt=0.01,
+                                                   hold_compensation=V0_HOLD), control_dt=0.01)
     env = PackagingEnv(action_mode="residual")
     env.reset(seed=0, options={"episode": spec})
     errs = []

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from paper_support import PARAMS
+from paper_support import PARAMS, check_errors
 
 from tripod.paper.checks import CHECKS, run_checks
 from tripod.paper.errata_table import ROWS, rows
@@ -18,17 +18,23 @@ from tripod.paper.evidence_context import EvidenceContext, MaxErrors
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_checks_measure_every_row(evidence_context):
+def test_checks_measure_every_row(evidence_context, evidence):
     """Each check returns ``"<key>|move"`` / ``"<key>|rand"`` errors; together they fill every
-    cell of every row of the errata table."""
+    cell of every row of the errata table (and :func:`run_checks` merges them: on a small
+    context, run_checks equals the merged checks)."""
     errors = {}
-    for name, check in CHECKS.items():
-        out = check(evidence_context)
+    for name in CHECKS:
+        out = check_errors(evidence_context, name)
         assert out, name
         assert all(re.fullmatch(r".+\|(move|rand)", k) for k in out), name
         assert all(v >= 0.0 for v in out.values()), name
         errors.update(out)
-    assert run_checks(evidence_context) == errors
+    assert evidence["errors"] == errors
+    small = EvidenceContext(PARAMS, samples=5, n_random=2, seed=1)
+    merged = {}
+    for check in CHECKS.values():
+        merged.update(check(small))
+    assert run_checks(small) == merged
     for r, spec in zip(rows(errors), ROWS, strict=True):
         assert r["corrected"] is not None, spec
         assert (r["printed_move"] is None) == spec.rand_only, spec

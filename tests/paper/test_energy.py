@@ -20,60 +20,13 @@ from paper_support import (
     G,
     measured,
     random_full_state,
+    rigid_body_T,
     row,
     rx,
     ry,
-    rz,
 )
 
 from tripod import paper
-
-
-def _rigid_body_T(params, q, v, order, ig):
-    """Rigid-body kinetic energy from angular velocities and c.o.m. velocities (no formula of the
-    paper): legs, node, gripper links for the joint order ``"spec"`` (psi about y, then alpha
-    about x) or ``"paper"`` (alpha about x, then psi about y), principal inertias ``ig`` with the
-    paper's labels."""
-    T = 0.0
-    ex, ey = np.eye(3)[0], np.eye(3)[1]
-    for i in range(3):
-        d, p, ll = q[i], q[3 + i], q[13 + i]
-        dd, dp, dl = v[i], v[3 + i], v[13 + i]
-        R = rx(p) @ ry(d)
-        w = dp * ex + dd * (rx(p) @ ey)
-        wb = R.T @ w
-        u = R[:, 2]
-        T += 0.5 * params.I_k * (wb[0] ** 2 + wb[1] ** 2)                   # housing, pivot
-        vc = dl * u + (ll - 0.5 * params.l0) * np.cross(w, u)               # rod c.o.m.
-        T += 0.5 * params.m_rod * vc @ vc + 0.5 * params.I_r * (wb[0] ** 2 + wb[1] ** 2)
-    pd = v[6:9]
-    T += 0.5 * params.total_node_mass * pd @ pd
-    g, psi, al, be = q[G:13]
-    dg, dps, dal, dbe = v[G:13]
-    T += 0.5 * ig["I4z"] * dg**2
-    R4 = ry(g)
-    if order == "spec":
-        R5 = R4 @ ry(psi)
-        w5 = (dg + dps) * ey
-        R6 = R5 @ rx(al)
-        w6 = w5 + dal * R5[:, 0]
-        d5, d6 = (ig["I5x"], ig["I5y"], ig["I5z"]), (ig["I6x"], ig["I6y"], ig["I6z"])
-    else:
-        R5 = R4 @ rx(al)
-        w5 = dg * ey + dal * R4[:, 0]
-        R6 = R5 @ ry(psi)
-        w6 = w5 + dps * R5[:, 1]
-        d5, d6 = (ig["I5z"], ig["I5x"], ig["I5y"]), (ig["I6y"], ig["I6z"], ig["I6x"])
-    R7 = R6 @ rz(be)
-    a = R6[:, 2]
-    w7 = w6 + dbe * a
-    for R, w, diag in ((R5, w5, d5), (R6, w6, d6), (R7, w7, (ig["Ibx"], ig["Iby"], ig["Ibz"]))):
-        wb = R.T @ w
-        T += 0.5 * wb @ (np.asarray(diag) * wb)
-    for m, lc in ((PARAMS.m6, PARAMS.l_c6), (PARAMS.m7, PARAMS.l_c7), (PARAMS.m_w, PARAMS.l_cw)):
-        vc = pd + lc * np.cross(w6, a)
-        T += 0.5 * m * (vc @ vc - pd @ pd)    # 0.5 m |v_M|^2 is already in the lumped term
-    return T
 
 
 def _mass(T, q):
@@ -101,23 +54,26 @@ def test_eq6_kinetic_energy_vs_pinocchio(evidence_context):
     closed form (``docs/conventions.md`` section 1) agrees to round-off, energy and every
     mass-matrix entry."""
     ev = measured(evidence_context, "energies", "mass_matrix")
-    assert row(ev, "(6)", "kinetic energy vs Pinocchio (full)")["corrected"] < ENERGY
+    assert row(ev, "(6)", "kinetic energy vs Pinocchio (full")["corrected"] < ENERGY
     assert row(ev, "(6)", "mass-matrix")["corrected"] < ENERGY
-    assert row(ev, "(6)", "kinetic energy vs Pinocchio (full)")["printed_random"] > 1e-2
+    assert row(ev, "(6)", "kinetic energy vs Pinocchio (full")["printed_random"] > 1e-2
     assert row(ev, "(6)", "kinetic energy vs Pinocchio, relative")["printed_random"] > 0.05
 
 
 def test_reduced_inertias_vs_pinocchio(evidence_context):
-    """I_gamma, I_alpha, I_psi below (6) differ from Pinocchio's mass matrix (convention of
-    ``docs/conventions.md`` section 1); I_beta = I_betaz (not printed) is right; the corrected
-    ones are its diagonal."""
-    ev = measured(evidence_context, "mass_matrix")
+    """I_gamma, I_alpha, I_psi below (6) differ from Pinocchio's mass matrix (the project's
+    order); I_beta = I_betaz (not printed) is right; the corrected ones are its diagonal. In the
+    paper's order (rigid body, anisotropic) I_alpha, I_psi, I_beta are exact and I_gamma is off
+    by its link-7/payload term (beta != 0)."""
+    ev = measured(evidence_context, "mass_matrix", "joint_order")
     for name in ("I_gamma", "I_alpha", "I_psi", "I_beta"):
-        r = row(ev, "below (6)", name)
-        assert r["corrected"] < ROUND
+        assert row(ev, "below (6)", f"{name} vs Pinocchio")["corrected"] < ROUND
     for name in ("I_gamma", "I_alpha", "I_psi"):
-        assert row(ev, "below (6)", name)["printed_random"] > 1e-3
-    assert row(ev, "below (6)", "I_beta")["printed_random"] < ROUND
+        assert row(ev, "below (6)", f"{name} vs Pinocchio")["printed_random"] > 1e-3
+    assert row(ev, "below (6)", "I_beta vs Pinocchio")["printed_random"] < ROUND
+    for name in ("I_alpha", "I_psi", "I_beta"):
+        assert row(ev, "below (6)", f"{name} vs the rigid body")["printed_random"] < ROUND
+    assert row(ev, "below (6)", "I_gamma vs the rigid body")["printed_random"] > 1e-3
 
 
 def test_potential_energy_vs_pinocchio(evidence_context):
@@ -125,7 +81,7 @@ def test_potential_energy_vs_pinocchio(evidence_context):
     ``docs/conventions.md`` section 1 (0.15 J); the corrected one matches Pinocchio; the printed
     one is exact for the paper's joint order."""
     ev = measured(evidence_context, "energies", "joint_order")
-    r = row(ev, "P", "potential")
+    r = row(ev, "P", "potential energy vs Pinocchio")
     assert r["corrected"] < 1e-10          # |V| ~ 180 J: eps * 180 J * 100
     assert r["printed_random"] > 1e-2
     rng = np.random.default_rng(6)
@@ -137,7 +93,7 @@ def test_potential_energy_vs_pinocchio(evidence_context):
                    * PARAMS.g * math.cos(q[i]) * math.cos(q[3 + i]) for i in range(3))
         P = -PARAMS.g * (PARAMS.total_node_mass * q[8] + PARAMS.gripper_moment * a[2]) - legs
         assert abs(paper.potential_energy(PARAMS, q, printed=True) - P) < 1e-10
-    assert row(ev, "P", "printed vs P in the order")["printed_random"] < 1e-10
+    assert row(ev, "P", "potential energy vs the rigid body")["printed_random"] < 1e-10
 
 
 def test_printed_6_fits_joint_order_gamma_alpha_psi_beta(evidence_context):
@@ -146,10 +102,14 @@ def test_printed_6_fits_joint_order_gamma_alpha_psi_beta(evidence_context):
     the three link-7/payload coefficients I_gamma, (alpha' gamma'), (gamma' psi'); the corrected
     paper-order closed form and the corrected form of ``docs/conventions.md`` section 1 equal
     their rigid bodies."""
-    ev = measured(evidence_context, "joint_order")
-    assert row(ev, "(6)", "printed vs (6) in the order")["printed_random"] < 1e-14
-    assert row(ev, "(6)", "same, beta != 0, all entries")["printed_random"] < 1e-14
-    assert row(ev, "(6)", "same, beta != 0, the entries")["printed_random"] > 1e-4
+    ev = measured(evidence_context, "joint_order", "mass_matrix")
+    r = row(ev, "(6)", "mass matrix vs the rigid body")        # beta = 0
+    assert r["printed_random"] < 1e-14 and r["corrected"] < 1e-14
+    assert row(ev, "(6)", "same, any beta, all entries")["printed_random"] < 1e-14
+    assert row(ev, "(6)", "same, any beta, the three")["printed_random"] > 1e-4
+    # the project's order: both groups of entries differ from Pinocchio's
+    assert row(ev, "(6)", "same, all entries but")["printed_random"] > 1e-2
+    assert row(ev, "(6)", "same, the three link-7")["printed_random"] > 1e-3
     rng = np.random.default_rng(7)
     names = paper.COORDINATES
     for _ in range(4):
@@ -157,7 +117,7 @@ def test_printed_6_fits_joint_order_gamma_alpha_psi_beta(evidence_context):
         q, _ = random_full_state(rng)
 
         def ref(qq, vv, ig=ig):
-            return _rigid_body_T(PARAMS, qq, vv, "paper", ig)
+            return rigid_body_T(PARAMS, qq, vv, "paper", ig)
 
         def printed(qq, vv, ig=ig):
             return paper.kinetic_energy(PARAMS, qq, vv, printed=True, inertias=ig)
@@ -177,7 +137,7 @@ def test_printed_6_fits_joint_order_gamma_alpha_psi_beta(evidence_context):
     for _ in range(4):
         q, v = random_full_state(rng)
         assert abs(paper.kinetic_energy(PARAMS, q, v, printed=False)
-                   - _rigid_body_T(PARAMS, q, v, "spec", iso)) < ENERGY
+                   - rigid_body_T(PARAMS, q, v, "spec", iso)) < ENERGY
 
 
 def _servo_torque_psi(order, q, v, a):
@@ -187,7 +147,7 @@ def _servo_torque_psi(order, q, v, a):
     iso = paper.gripper_inertias(PARAMS)
 
     def T(qq, vv):
-        return _rigid_body_T(PARAMS, qq, vv, order, iso)
+        return rigid_body_T(PARAMS, qq, vv, order, iso)
 
     h = 1e-5
     e = np.zeros(16)
@@ -213,8 +173,8 @@ def test_printed_6_and_13_cannot_be_reconciled(evidence_context, full):
         e = np.zeros(16)
         e[BE] = h
         for order in ("spec", "paper"):
-            dT = (_rigid_body_T(PARAMS, q + e, v, order, iso)
-                  - _rigid_body_T(PARAMS, q - e, v, order, iso)) / (2 * h)
+            dT = (rigid_body_T(PARAMS, q + e, v, order, iso)
+                  - rigid_body_T(PARAMS, q - e, v, order, iso)) / (2 * h)
             assert abs(dT) < 1e-9
         dTp = (paper.kinetic_energy(PARAMS, q + e, v, printed=True)
                - paper.kinetic_energy(PARAMS, q - e, v, printed=True)) / (2 * h)

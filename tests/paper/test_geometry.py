@@ -78,11 +78,12 @@ def test_eq5_b_coefficients_are_jacobian_transpose(evidence_context):
 
 
 def test_programmed_angles_vs_pinocchio(evidence_context):
-    """The printed delta_i have the opposite sign of Pinocchio's, the printed phi_1, phi_2 are
-    undefined (|arg| > 1) at every tested pose; the corrected ones equal Pinocchio's IK."""
+    """The printed delta_i have the opposite sign of Pinocchio's (and contradict the paper's own
+    (4)), the printed phi_1, phi_2 are undefined (|arg| > 1) at every sample; the corrected ones
+    equal Pinocchio's IK."""
     ev = measured(evidence_context, "programmed_angles", "constraints")
     assert row(ev, "angles", "delta_i vs")["corrected"] < ROUND
-    assert row(ev, "angles", "phi_i (corrected)")["corrected"] < ROUND
+    assert row(ev, "angles", "printed phi_i")["corrected"] < ROUND
     r = row(ev, "angles", "delta_i printed + delta_i")
     assert max(r["printed_move"], r["printed_random"]) < ROUND
     assert row(ev, "angles", "delta_i vs")["printed_move"] > 0.5
@@ -98,3 +99,31 @@ def test_kinematic_state_matches_pinocchio(evidence_context):
     state_from_point in q, v and a."""
     r = measured(evidence_context, "kinematic_state")["errors"]
     assert max(r["kinematic state|move"], r["kinematic state|rand"]) < 1e-11
+
+
+def test_printed_phi_undefined_over_the_whole_stroke(evidence_context):
+    """The printed phi_1, phi_2 have |arcsin argument| >= 1.76 and 2.01 for every l_i in the
+    stroke [0.85, 1.20] m and any delta_i (:func:`tripod.paper.printed_phi_bound`, tight: phi_1
+    attains it at l_1 = l_max, l_2 = l_3 = l_min, where the printed delta_1 = 0), hence nowhere
+    defined; on a 12^3 grid of the stroke cube the smallest argument is the bound; at the
+    samples the excess over 1 is positive. The corrected arguments stay inside [-1, 1]."""
+    b1, b2 = paper.printed_phi_bound(PARAMS)
+    assert b1 == pytest.approx(1.757, abs=1e-3) and b2 == pytest.approx(2.007, abs=1e-3)
+    grid = np.linspace(PARAMS.l_min, PARAMS.l_max, 12)
+    smallest = np.array([np.inf, np.inf])
+    for l1 in grid:
+        for l2 in grid:
+            for l3 in grid:
+                args = paper.programmed_angle_arguments(PARAMS, [l1, l2, l3], printed=True)[3:]
+                ok = np.isfinite(args)
+                smallest[ok] = np.minimum(smallest[ok], np.abs(args[ok]))
+    assert smallest[0] == pytest.approx(b1, rel=1e-12)       # at the corner of the cube
+    assert smallest[1] >= b2 - 1e-12
+    corner = paper.programmed_angle_arguments(PARAMS, [PARAMS.l_max, PARAMS.l_min, PARAMS.l_min],
+                                              printed=True)
+    assert corner[0] == 0.0 and abs(corner[3]) == pytest.approx(b1, rel=1e-12)
+    err = measured(evidence_context, "phi_arguments")["errors"]
+    assert min(err["phi printed excess|move"], err["phi printed excess|rand"]) >= b1 - 1.0 > 0.7
+    for s in evidence_context.samples[::20]:
+        args = paper.programmed_angle_arguments(PARAMS, s.x[13:16], printed=False)
+        assert np.all(np.abs(args) <= 1.0)

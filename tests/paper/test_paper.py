@@ -25,8 +25,9 @@ def test_public_names_of_the_former_module():
              "reduced_inertias", "kinetic_energy", "kinetic_energy_paper_order",
              "potential_energy", "mass_matrix", "exact_solve", "cramer_study", "random_points",
              "evidence", "report", "main"}
-    assert set(paper.__all__) == names
-    for name in names:
+    added = {"held_gripper_equations", "programmed_angle_arguments", "printed_phi_bound"}
+    assert set(paper.__all__) == names | added
+    for name in names | added:
         assert hasattr(paper, name), name
     assert callable(paper.evidence) and callable(paper.report)
 
@@ -36,7 +37,8 @@ def test_printed_flag_is_explicit():
     with_flag = [name for name in paper.__all__
                  if callable(getattr(paper, name))
                  and "printed" in inspect.signature(getattr(paper, name)).parameters]
-    assert {"programmed_angles", "equation_lhs", "actuator_forces", "servo_torques", "route",
+    assert {"programmed_angles", "programmed_angle_arguments", "held_gripper_equations",
+            "equation_lhs", "actuator_forces", "servo_torques", "route",
             "along_move", "kinetic_energy", "potential_energy", "mass_matrix",
             "reduced_inertias"} <= set(with_flag)
     for name in with_flag:

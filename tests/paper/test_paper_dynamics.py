@@ -6,6 +6,7 @@ states. Tolerances: ``paper_support``.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from paper_support import FORCE, PARAMS, ROUND, measured, row
@@ -14,6 +15,7 @@ from tripod import paper
 from tripod.exceptions import TripodError
 from tripod.model.kinematics import check_point
 from tripod.paper.checks import peaks
+from tripod.paper.verdicts import LAGRANGE
 
 
 def test_eq8_14_left_hand_sides_vs_pinocchio(evidence_context):
@@ -37,13 +39,42 @@ def test_eq13_servo_torques_vs_pinocchio(evidence_context):
     move); T_alpha = 0 holds only for y'' = 0; T_beta = 0 holds; corrected ones are exact."""
     ev = measured(evidence_context, "servo_torques")
     for name in ("T_psi", "T_alpha", "T_beta"):
-        assert row(ev, "(13)", name)["corrected"] < FORCE
+        assert row(ev, "(13)", f"{name} vs Pinocchio")["corrected"] < FORCE
     peak = peaks(evidence_context)["|T_psi| (N m)"]
-    assert row(ev, "(13)", "T_psi")["printed_move"] > 0.9 * peak
-    r = row(ev, "(13)", "T_alpha")
+    assert row(ev, "(13)", "T_psi vs Pinocchio")["printed_move"] > 0.9 * peak
+    r = row(ev, "(13)", "T_alpha vs Pinocchio")
     assert r["printed_move"] < FORCE and r["printed_random"] > 0.1
-    r = row(ev, "(13)", "T_beta")
+    r = row(ev, "(13)", "T_beta vs Pinocchio")
     assert max(r["printed_move"], r["printed_random"]) < FORCE
+
+
+def test_eq13_in_both_joint_orders(evidence_context):
+    """(13) against Lagrange's equations of the rigid body in the paper's order and against
+    Pinocchio (the project's order), gripper held: the printed T_psi misses I_l x_M'' in both
+    orders; T_alpha = 0 and lambda_10 = 0 fail only off the paper's scope; T_beta = 0 holds. The
+    corrected forms of both orders, lambda_10 = (I_4z [+ I_5x]) gamma'' + I_l x_M'' and
+    T_alpha = -I_l y_M'' [cos gamma], are exact in their own order (to the rigid body's central
+    differences) and differ between the orders (by I_5 gamma'' and the cos gamma)."""
+    ev = measured(evidence_context, "gripper_equations")
+    err = ev["errors"]
+    for name in ("lambda_10", "T_psi", "T_alpha", "T_beta"):
+        assert row(ev, "(13)", f"{name} vs the rigid-body")["corrected"] < LAGRANGE
+    assert row(ev, "(13)", "lambda_10 vs Pinocchio full")["corrected"] < FORCE
+    assert err["T_psi printed, paper order|move"] > 0.9 * peaks(evidence_context)["|T_psi| (N m)"]
+    assert err["T_alpha printed, paper order|move"] < FORCE
+    assert err["T_alpha printed, paper order|rand"] > 0.1
+    assert max(err["T_beta printed, paper order|move"],
+               err["T_beta printed, paper order|rand"]) < FORCE
+    assert err["lambda_10 printed, paper order|rand"] > 0.1
+    p = PARAMS
+    s = paper.kinematic_state(p, np.array([0.1, 0.07, 0.95]), np.array([0.1, -0.1, 0.05]),
+                              np.array([1.0, 2.0, -1.0]))
+    proj, pap = (paper.held_gripper_equations(p, s.q, s.v, s.a, printed=False, order=o)
+                 for o in ("project", "paper"))
+    assert pap[0] - proj[0] == pytest.approx(p.I_5 * s.a[9], rel=1e-12)
+    assert pap[2] / proj[2] == pytest.approx(np.cos(s.q[9]), rel=1e-12)
+    with pytest.raises(ValueError, match="order"):
+        paper.held_gripper_equations(p, s.q, s.v, s.a, printed=False, order="zyx")
 
 
 def test_full_model_simplification(evidence_context):
@@ -60,12 +91,21 @@ def test_eq16_18_forces_vs_pinocchio_reduced(evidence_context):
     """(16)-(18) corrected equal Pinocchio's reduced model to round-off (move and random states);
     as printed they are off by up to 25 N (friction -xi l_1' in (16), none in (18), plus the
     Coriolis typos of (8), (9) through lambda)."""
-    ev = measured(evidence_context, "forces_reduced")
+    ev = measured(evidence_context, "forces_reduced", "force_formulas")
     for i in (1, 2, 3):
-        r = row(ev, f"({15 + i})", f"F_{i}")
+        r = row(ev, f"({15 + i})", f"F_{i} of the printed route")
         assert r["corrected"] < FORCE
         assert r["printed_move"] > 1.0
-    assert row(ev, "(16)-(18)", "F printed minus")["printed_move"] > 1.0
+    assert row(ev, "(16)-(18)", "printed route's F minus")["printed_move"] > 1.0
+    # each formula alone, with the exact state and multipliers: (17) holds; (16) is off by
+    # 2 xi |l_1'|, (18) by xi |l_3'|
+    assert max(row(ev, "(17)", "F_2 formula alone")["printed_move"],
+               row(ev, "(17)", "F_2 formula alone")["printed_random"]) < FORCE
+    ldot = np.abs([s.w[13:16] for s in evidence_context.move_samples]).max(axis=0)
+    assert row(ev, "(16)", "F_1 formula alone")["printed_move"] == pytest.approx(
+        2 * PARAMS.xi * ldot[0], rel=1e-9)
+    assert row(ev, "(18)", "F_3 formula alone")["printed_move"] == pytest.approx(
+        PARAMS.xi * ldot[2], rel=1e-9)
     s = paper.kinematic_state(PARAMS, np.array([0.1, 0.07, 0.95]), np.array([0.1, 0.0, 0.05]),
                               np.zeros(3))
     lam = np.zeros(10)

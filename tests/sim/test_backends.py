@@ -158,10 +158,10 @@ def test_bad_servo_target_and_substeps_are_refused():
 
 
 def test_compiled_run_episode_matches_the_documented_nominal_error():
-    """The benchmark's nominal figure, 0.00254 mm RMS of E (docs/tracking.md), on the compiled
+    """The benchmark's nominal figure, 0.00308 mm RMS of E (docs/tracking.md), on the compiled
     plant: equal to the Python plant's to 1e-9 mm."""
     move = PackagingParabola.from_params()
     errs = [run_episode(Plant(backend=b), bm.make_controller("compensating-full"), move).rms_error_mm
             for b in ("compiled", "python")]
     assert abs(errs[0] - errs[1]) < 1e-9
-    assert round(errs[0], 5) == 0.00254
+    assert round(errs[0], 5) == 0.00308

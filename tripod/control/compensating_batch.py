@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 
+from tripod.control.compensating import hold_mode
 from tripod.exceptions import ParameterError
 from tripod.model import compiled
 from tripod.model.robot import Tripod
@@ -32,9 +33,12 @@ class BatchCompensatingController:
             period (as :class:`~tripod.control.base.ReferenceController` does).
         params: The parameters the controller assumes (``Parameters()`` when ``None``).
         control_dt: The control period, s.
-        hold_compensation: Evaluate the law at mid-period from the predicted measurement.
+        hold_compensation: The discretisation over the hold period, as for
+            :class:`~tripod.control.CompensatingController` (``"programmed"`` / ``True``,
+            ``"commanded"``, ``"none"`` / ``False``).
         servo: The servo model the targets invert (``ServoModel.for_robot`` of the full model).
         threads: Threads of the compiled call.
+        b1, b2: Gains of (20), 1/s and 1/s^2 (``params.b1``, ``params.b2`` when ``None``).
 
     Attributes:
         n_steps: The last control step (the trajectory's duration / control_dt).
@@ -45,8 +49,9 @@ class BatchCompensatingController:
     """
 
     def __init__(self, trajectory: Trajectory, params: Parameters | None = None, *,
-                 control_dt: float = 1e-3, hold_compensation: bool = True,
-                 servo: ServoModel | None = None, threads: int = 1):
+                 control_dt: float = 1e-3, hold_compensation: bool | str = True,
+                 servo: ServoModel | None = None, threads: int = 1,
+                 b1: float | None = None, b2: float | None = None):
         self._ext = compiled.extension()
         if self._ext is None:
             raise ParameterError(f"the compiled controller is not available: "
@@ -56,7 +61,7 @@ class BatchCompensatingController:
             raise ParameterError(f"control_dt must be a period > 0 s, got {control_dt!r}")
         self.params = p = params if params is not None else Parameters()
         self.control_dt = float(control_dt)
-        self.hold_compensation = bool(hold_compensation)
+        self.hold_compensation = hold_mode(hold_compensation)
         self.threads = int(threads)
         self._row = compiled.reduced_inputs(Tripod("reduced", params=p))
         self.servo = servo if servo is not None else ServoModel.for_robot(Tripod("full", params=p))
@@ -65,16 +70,29 @@ class BatchCompensatingController:
         grid = reference_samples(p, trajectory, times)
         mid = reference_samples(p, trajectory, np.minimum(times + control_dt / 2,
                                                           trajectory.duration), check=False)
-        if not self.hold_compensation:
+        if self.hold_compensation == "none":
             mid = grid
         self._grid = np.ascontiguousarray(np.hstack([grid.l, grid.dl, grid.ddl]))
         self._mid = np.ascontiguousarray(np.hstack([mid.l, mid.dl, mid.ddl]))
         self.targets = self.servo.target_for(mid.gripper, mid.dgripper)
-        h = 0.5 * self.control_dt if self.hold_compensation else 0.0
-        self._p_ctrl = np.array([p.OA, p.OB, p.b1, p.b2, h, p.r, p.s], dtype=float)
+        h = 0.5 * self.control_dt if self.hold_compensation != "none" else 0.0
+        c = 1.0 if self.hold_compensation == "commanded" else 0.0
+        self.b1 = float(p.b1 if b1 is None else b1)
+        self.b2 = float(p.b2 if b2 is None else b2)
+        for nm, val in (("b1", self.b1), ("b2", self.b2)):
+            if not (math.isfinite(val) and val > 0.0):
+                raise ParameterError(f"{nm} must be finite and > 0, got {val!r}")
+        self._p_ctrl = np.array([p.OA, p.OB, self.b1, self.b2, h, p.r, p.s, c], dtype=float)
         self.n_steps = n
 
-    def __call__(self, k: np.ndarray, l_meas: np.ndarray, dl_meas: np.ndarray
+    def programme(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The programmed lengths, rates and accelerations (each (N, 3)) at control steps ``k``
+        (clipped to 0 .. n_steps)."""
+        g = self._grid[np.clip(np.asarray(k, dtype=np.intp), 0, self.n_steps)]
+        return g[:, 0:3], g[:, 3:6], g[:, 6:9]
+
+    def __call__(self, k: np.ndarray, l_meas: np.ndarray, dl_meas: np.ndarray,
+                 ddl_offset: np.ndarray | None = None
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Voltages (N, 3) V, servo targets (N, 3) rad and a mask (N,) of the plants whose
         readings have a regular pose (where it is False the voltages are meaningless).
@@ -82,6 +100,9 @@ class BatchCompensatingController:
         Args:
             k: Control step of each plant (N,), clipped to 0 .. n_steps (the end is held).
             l_meas, dl_meas: Measured lengths (N, 3) m and rod speeds (N, 3) m/s, finite.
+            ddl_offset: An acceleration (N, 3) m/s^2 added to the commanded (20) (the
+                ``_acceleration_offset`` of the Python controllers: integral action, a
+                disturbance estimate); ``None``: none.
         """
         k = np.clip(np.asarray(k, dtype=np.intp), 0, self.n_steps)
         l = np.ascontiguousarray(l_meas, dtype=float)
@@ -90,6 +111,9 @@ class BatchCompensatingController:
         u = np.empty((n, 3))
         ok = np.empty(n, dtype=np.int32)
         r = self._row
-        self._ext.compensating_batch(n, l, dl, self._grid[k], self._mid[k], self._p_ctrl,
+        mid = self._mid[k]
+        if ddl_offset is not None:
+            mid[:, 6:9] += ddl_offset  # (20) at mid-period is mid.ddl + feedback: the offset adds
+        self._ext.compensating_batch(n, l, dl, self._grid[k], mid, self._p_ctrl,
                                      r.p_tree, r.p_loops, r.xi, u, ok, self.threads)
         return u, self.targets[k], ok.astype(bool)

@@ -270,7 +270,7 @@ def reduced_id_function(reduced: pin.Model, lay: ReducedLayout) -> ca.Function:
 
 
 #: Names of the controller constants, in the order of the ``p_ctrl`` input.
-CONTROLLER_CONSTANTS = ("OA", "OB", "b1", "b2", "h", "r", "s")
+CONTROLLER_CONSTANTS = ("OA", "OB", "b1", "b2", "h", "r", "s", "c")
 
 
 def _leg_state(p: ca.SX, dp: ca.SX, ddp: ca.SX, base: list[ca.SX]) -> list[tuple]:
@@ -304,7 +304,9 @@ def compensating_function(reduced: pin.Model, lay: ReducedLayout) -> ca.Function
     rows of the period (grid and mid-period: l, dl, ddl of each leg).
 
     Steps: (20) at the period's start; with the hold compensation (``h`` = T/2 > 0) the
-    measurement predicted at mid-period and (20) again on the mid-period programme; M by the
+    measurement predicted at mid-period with the acceleration c ddl_cmd + (1 - c) ddl_pr
+    (``c`` = 1: ``"commanded"``, 0: ``"programmed"``, :func:`tripod.control.compensating.held_law`)
+    and (20) again on the mid-period programme; M by the
     three spheres, dM/dt and d2M/dt2 by the inverse maps; the legs' angles and rates; the reduced
     inverse dynamics (``tripod_reduced_id``); u = (F + s dl) / r. ``ok`` is 0 where the
     predicted lengths have no pose below the base or dl/dp is singular (|det| <= 1e-9).
@@ -312,13 +314,14 @@ def compensating_function(reduced: pin.Model, lay: ReducedLayout) -> ca.Function
     l, dl = ca.SX.sym("l", 3), ca.SX.sym("dl", 3)
     grid, mid = ca.SX.sym("grid", 9), ca.SX.sym("mid", 9)
     pc = ca.SX.sym("p_ctrl", len(CONTROLLER_CONSTANTS))
-    OA, OB, b1, b2, h, r, s = (pc[k] for k in range(len(CONTROLLER_CONSTANTS)))
+    OA, OB, b1, b2, h, r, s, c = (pc[k] for k in range(len(CONTROLLER_CONSTANTS)))
     tree = SymbolicTree(reduced, nonzero_masks()["reduced"])
     p_tree, p_loops = ca.SX.sym("p_tree", tree.n_params), ca.SX.sym("p_loops", lay.n_loops)
     xi = ca.SX.sym("xi", 3)
     ddl0 = grid[6:9] + b1 * (grid[3:6] - dl) + b2 * (grid[0:3] - l)
-    lh = l + h * dl + 0.5 * h * h * ddl0
-    dlh = dl + h * ddl0
+    acc = c * ddl0 + (1.0 - c) * grid[6:9]
+    lh = l + h * dl + 0.5 * h * h * acc
+    dlh = dl + h * acc
     ddl = mid[6:9] + b1 * (mid[3:6] - dlh) + b2 * (mid[0:3] - lh)
     x = (lh[2] ** 2 - lh[1] ** 2) / (4.0 * OB)
     y = (OA**2 - OB**2 + 2.0 * OB * x - lh[0] ** 2 + lh[1] ** 2) / (2.0 * OA)

@@ -15,12 +15,19 @@ The route is independent of the Pinocchio model; only the evidence compares the 
 * :mod:`~tripod.paper.dynamics` -- (8)-(18): the lambda-system, the forces, :func:`route`;
 * :mod:`~tripod.paper.control` -- (7), (19)-(21): the move, the compensating law, the voltages;
 * :mod:`~tripod.paper.cramer` -- the numerics of Cramer's rule (15);
+* :mod:`~tripod.paper.rigid_body` -- an independent rigid-body model in either joint order of
+  the gripper (the project's, or the paper's gamma -> alpha -> psi -> beta), the reference of the
+  paper's energies and of (13) in the paper's own order;
 * :mod:`~tripod.paper.checks` (with :mod:`~tripod.paper.evidence_context` and
-  :mod:`~tripod.paper.errata_table`) -- the checks against Pinocchio behind ``docs/errata.md``;
+  :mod:`~tripod.paper.errata_table`) -- the checks against Pinocchio and the rigid body behind
+  ``docs/errata.md``; :mod:`~tripod.paper.verdicts` -- the verdict on each printed formula
+  (paper error, convention, holds) in the paper's frame and the project's;
   :mod:`~tripod.paper.reporting` -- their Markdown report, ``python -m tripod.paper --report``;
 * :mod:`~tripod.paper.routes` -- forces along the move by route (Pinocchio, paper, printed).
 
-Every name of the former single module stays importable from here (:data:`__all__`), among them
+Every name of the former single module stays importable from here (:data:`__all__`, which
+adds ``held_gripper_equations``, ``programmed_angle_arguments`` and ``printed_phi_bound``), among
+them
 the functions :func:`evidence` (in :mod:`~tripod.paper.checks`) and :func:`report` (in
 :mod:`~tripod.paper.reporting`).
 
@@ -46,6 +53,7 @@ from tripod.paper.dynamics import (
     actuator_forces,
     equation_lhs,
     generalized_constraint_forces,
+    held_gripper_equations,
     multiplier_matrix,
     route,
     servo_torques,
@@ -70,6 +78,8 @@ from tripod.paper.geometry import (
     direction_cosines,
     kinematic_state,
     leg_lengths,
+    printed_phi_bound,
+    programmed_angle_arguments,
     programmed_angles,
     random_points,
 )
@@ -87,6 +97,8 @@ __all__ = [
     "constraint_jacobian",
     "constraint_drift",
     "programmed_angles",
+    "programmed_angle_arguments",
+    "printed_phi_bound",
     "kinematic_state",
     "multiplier_matrix",
     "generalized_constraint_forces",
@@ -95,6 +107,7 @@ __all__ = [
     "solve_multipliers",
     "actuator_forces",
     "servo_torques",
+    "held_gripper_equations",
     "route",
     "along_move",
     "packaging_path",

@@ -27,6 +27,7 @@ __all__ = [
     "generalized_constraint_forces",
     "equation_lhs",
     "servo_torques",
+    "held_gripper_equations",
     "system_matrix",
     "solve_multipliers",
     "actuator_forces",
@@ -163,20 +164,74 @@ def equation_lhs(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
     if T is not None:
         out[10:13] = T
         if variant == "full" and not printed:
-            out[G] = params.I_node * a[G] + T[0]
+            out[G] = held_gripper_equations(params, q, v, a, printed=False)[0]
     return out
+
+
+def held_gripper_equations(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
+                           order: str = "project") -> np.ndarray:
+    """The node and gripper equations of (13): (lambda_10, T_psi, T_alpha, T_beta), N m.
+
+    As printed (either joint order): lambda_10 = 0, (I_4z + I_5x + I_6z) psi'' = T_psi,
+    T_alpha = 0, T_beta = 0. Corrected, from Lagrange's equations of the full mechanism
+    (:func:`tripod.paper.rigid_body.gripper_generalized_forces` checks both) for the gripper held
+    at its world orientation, the packaging task (gripper axis along +z with zero rate and
+    acceleration), with the isotropic inertias of the parameter set:
+
+    * ``order="project"`` (``docs/conventions.md`` section 1, psi before alpha; link 5 turns by
+      gamma + psi = 0): lambda_10 = I_node gamma'' + I_l x_M'', T_psi = I_l x_M'',
+      T_alpha = -I_l y_M'', T_beta = 0;
+    * ``order="paper"`` (alpha before psi, the order of (6); link 5 turns with gamma):
+      lambda_10 = (I_4z + I_5x) gamma'' + I_l x_M'', T_psi = I_l x_M'',
+      T_alpha = -I_l y_M'' cos gamma, T_beta = 0.
+
+    The printed T_psi lacks I_l x_M'' in both orders, and its I_4z (and, in the paper's order,
+    I_5x) turn with gamma, not with psi; T_alpha = 0 holds in both for y_M'' = 0.
+
+    Args:
+        params: Parameter set.
+        q, v, a: Paper coordinates, rates, accelerations (16,).
+        printed: Printed or corrected.
+        order: ``"project"`` or ``"paper"`` (used by the corrected forms only).
+
+    Returns:
+        (4,) array: lambda_10, T_psi, T_alpha, T_beta.
+
+    Raises:
+        ValueError: Unknown order; or corrected forms requested for a state whose gripper is
+            not held at its world orientation.
+    """
+    q, v, a = (as_finite_vector(x, n, 16) for x, n in ((q, "q"), (v, "v"), (a, "a")))
+    if order not in ("project", "paper"):
+        raise ValueError(f"order must be 'project' or 'paper', got {order!r}")
+    ig = gripper_inertias(params)
+    if printed:
+        return np.array([0.0, (ig["I4z"] + ig["I5x"] + ig["I6z"]) * a[PSI], 0.0, 0.0])
+    # held: gamma + psi (project) or psi alone relative to the node turned by gamma (paper:
+    # Ry(gamma) Rx(0) Ry(psi) = Ry(gamma + psi)) vanish with their rates, alpha = beta = 0
+    off = max(abs(q[G] + q[PSI]), abs(v[G] + v[PSI]), abs(a[G] + a[PSI]),
+              *np.abs(q[11:13]), *np.abs(v[11:13]), *np.abs(a[11:13]))
+    if off > 1e-9:
+        raise ValueError("the corrected servo torques are derived for the gripper held at its "
+                         "world orientation (psi = -gamma, alpha = beta = 0 with their rates); "
+                         f"this state is {off:.3g} rad (or /s, /s^2) away from it")
+    Il = ig["Il"]
+    if order == "project":
+        return np.array([ig["I4z"] * a[G] + Il * a[X], Il * a[X], -Il * a[Y], 0.0])
+    return np.array([(ig["I4z"] + ig["I5x"]) * a[G] + Il * a[X], Il * a[X],
+                     -Il * a[Y] * math.cos(q[G]), 0.0])
 
 
 def servo_torques(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
                   variant: str = "full") -> np.ndarray | None:
-    """The gripper servo torques (T_psi, T_alpha, T_beta) of (13), N m.
+    """The gripper servo torques (T_psi, T_alpha, T_beta) of (13), N m, in the project's order.
 
     As printed: (I_4z + I_5x + I_6z) psi'' = T_psi, T_alpha = T_beta = 0. Corrected, for the
     gripper held at its world orientation (gamma + psi = 0, alpha = beta = 0, all their rates
     zero: the packaging task): T_psi = I_l x_M'', T_alpha = -I_l y_M'', T_beta = 0, from
     Lagrange's equations of the full model under ``docs/conventions.md`` section 1 (the printed
     form has no term in the acceleration of M, and the node inertia I_4z does not belong to the
-    psi equation).
+    psi equation). :func:`held_gripper_equations` gives both joint orders.
 
     Args:
         params: Parameter set.
@@ -193,19 +248,9 @@ def servo_torques(params: Parameters, q: Any, v: Any, a: Any, *, printed: bool,
         ValueError: Corrected ``full`` torques requested for a state whose gripper is not held
             at its world orientation.
     """
-    q, v, a = (as_finite_vector(x, n, 16) for x, n in ((q, "q"), (v, "v"), (a, "a")))
-    ig = gripper_inertias(params)
-    if printed:
-        return np.array([(ig["I4z"] + ig["I5x"] + ig["I6z"]) * a[PSI], 0.0, 0.0])
-    if variant == "reduced":
+    if not printed and variant == "reduced":
         return None
-    off = max(abs(q[G] + q[PSI]), abs(v[G] + v[PSI]), abs(a[G] + a[PSI]),
-              *np.abs(q[11:13]), *np.abs(v[11:13]), *np.abs(a[11:13]))
-    if off > 1e-9:
-        raise ValueError("the corrected full-model servo torques are derived for the gripper held "
-                         "at its world orientation (psi = -gamma, alpha = beta = 0 with their "
-                         f"rates); this state is {off:.3g} rad (or /s, /s^2) away from it")
-    return np.array([ig["Il"] * a[X], -ig["Il"] * a[Y], 0.0])
+    return held_gripper_equations(params, q, v, a, printed=printed)[1:]
 
 
 # ----------------------------------------------------------------------------------------------

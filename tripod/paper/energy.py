@@ -10,6 +10,7 @@ parameter set (``docs/conventions.md`` section 2).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -25,6 +26,7 @@ __all__ = [
     "kinetic_energy_paper_order",
     "potential_energy",
     "mass_matrix",
+    "polarized_matrix",
 ]
 
 
@@ -274,10 +276,23 @@ def mass_matrix(params: Parameters, q: Any, *, printed: bool, convention: str = 
             return kinetic_energy_paper_order(params, q, w, inertias)
     else:
         raise ValueError(f"convention must be 'spec' or 'paper-order', got {convention!r}")
-    E = np.eye(16)
-    diag = np.array([2.0 * T(E[i]) for i in range(16)])
+    return polarized_matrix(T)
+
+
+def polarized_matrix(T: Callable[[np.ndarray], float], n: int = 16) -> np.ndarray:
+    """The symmetric matrix M of a quadratic form T(w) = 0.5 w^T M w, by exact polarization.
+
+    Args:
+        T: The quadratic form, called with unit vectors and sums of two of them.
+        n: The dimension.
+
+    Returns:
+        (n, n) symmetric array.
+    """
+    E = np.eye(n)
+    diag = np.array([2.0 * T(E[i]) for i in range(n)])
     Mq = np.diag(diag)
-    for i in range(16):
-        for j in range(i + 1, 16):
+    for i in range(n):
+        for j in range(i + 1, n):
             Mq[i, j] = Mq[j, i] = T(E[i] + E[j]) - 0.5 * (diag[i] + diag[j])
     return Mq

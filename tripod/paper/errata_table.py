@@ -43,7 +43,12 @@ class Row(NamedTuple):
 
 
 _ORDER_TEST = _ENERGY + "test_printed_6_fits_joint_order_gamma_alpha_psi_beta"
+_INERTIA_TEST = _ENERGY + "test_reduced_inertias_vs_pinocchio"
 _ANGLES_TEST = _GEOMETRY + "test_programmed_angles_vs_pinocchio"
+_LHS_TEST = _DYNAMICS + "test_eq8_14_left_hand_sides_vs_pinocchio"
+_ORDERS_TEST = _DYNAMICS + "test_eq13_in_both_joint_orders"
+_FORCES_TEST = _DYNAMICS + "test_eq16_18_forces_vs_pinocchio_reduced"
+_RB = "the rigid body in the paper's order"
 
 #: The rows, in the order of the table.
 ROWS: tuple[Row, ...] = (
@@ -59,48 +64,76 @@ ROWS: tuple[Row, ...] = (
         _GEOMETRY + "test_eq4_jacobian_and_drift_vs_finite_differences"),
     Row("(5)", "b_1..b_16 coefficients vs (df/dq)^T", "(5)", "(5)", "-",
         _GEOMETRY + "test_eq5_b_coefficients_are_jacobian_transpose"),
-    Row("(6)", "kinetic energy vs Pinocchio (full)", "(6) printed", "(6) corrected", "J",
-        _ENERGY + "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True),
+    Row("(6)", "kinetic energy vs Pinocchio (full, project's order)", "(6) printed",
+        "(6) corrected", "J", _ENERGY + "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True),
     Row("(6)", "kinetic energy vs Pinocchio, relative", "(6) rel printed", "(6) rel corrected",
         "-", _ENERGY + "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True),
     Row("(6)", "mass-matrix entries vs Pinocchio", "M printed", "M corrected", "kg m^2 etc.",
         _ENERGY + "test_eq6_kinetic_energy_vs_pinocchio", rand_only=True),
+    Row("(6)", "same, all entries but the three link-7 terms", "(6) project other",
+        "M corrected", "kg m^2 etc.", _ORDER_TEST, rand_only=True),
+    Row("(6)", "same, the three link-7 terms (gamma'^2, alpha' gamma', gamma' psi')",
+        "(6) project beta", "M corrected", "kg m^2", _ORDER_TEST, rand_only=True),
     *(Row("below (6)", f"{name} vs Pinocchio's mass matrix", f"{name} printed",
-          f"{name} corrected", "kg m^2", _ENERGY + "test_reduced_inertias_vs_pinocchio",
-          rand_only=True)
+          f"{name} corrected", "kg m^2", _INERTIA_TEST, rand_only=True)
       for name in ("I_gamma", "I_alpha", "I_psi", "I_beta")),
-    Row("P", "potential energy vs Pinocchio (full)", "P printed", "P corrected", "J",
-        _ENERGY + "test_potential_energy_vs_pinocchio", rand_only=True),
-    Row("(6)", "printed vs (6) in the order gamma-alpha-psi-beta, anisotropic, beta = 0",
-        "(6) order beta=0", "(6) order beta=0", "kg m^2 etc.", _ORDER_TEST, rand_only=True),
-    Row("(6)", "same, beta != 0, all entries but I_gamma, (a'g'), (g'p')", "(6) order other",
-        "(6) order other", "kg m^2 etc.", _ORDER_TEST, rand_only=True),
-    Row("(6)", "same, beta != 0, the entries I_gamma, (a'g'), (g'p')", "(6) order beta",
-        "(6) order beta", "kg m^2", _ORDER_TEST, rand_only=True),
+    Row("P", "potential energy vs Pinocchio (full, project's order)", "P printed",
+        "P corrected", "J", _ENERGY + "test_potential_energy_vs_pinocchio", rand_only=True),
+    Row("(6)", f"mass matrix vs {_RB}, anisotropic, beta = 0 (corrected: "
+        "kinetic_energy_paper_order)", "(6) order beta=0", "(6) order corrected",
+        "kg m^2 etc.", _ORDER_TEST, rand_only=True),
+    Row("(6)", "same, any beta, all entries but the three link-7 terms", "(6) order other",
+        "(6) order corrected", "kg m^2 etc.", _ORDER_TEST, rand_only=True),
+    Row("(6)", "same, any beta, the three link-7 terms", "(6) order beta",
+        "(6) order corrected", "kg m^2", _ORDER_TEST, rand_only=True),
+    *(Row("below (6)", f"{name} vs {_RB}, anisotropic", f"{name} order",
+          "(6) order corrected", "kg m^2", _INERTIA_TEST, rand_only=True)
+      for name in ("I_gamma", "I_alpha", "I_psi", "I_beta")),
     Row("(6)", "dT/dbeta, isotropic link 7 and payload (must be 0 in any joint order)",
         "(6) dT/dbeta printed", "(6) dT/dbeta corrected", "J/rad",
         _ENERGY + "test_printed_6_and_13_cannot_be_reconciled", rand_only=True),
-    Row("P", "printed vs P in the order gamma-alpha-psi-beta", "P order", "P order", "J",
+    Row("P", f"potential energy vs {_RB}", "P order", "P order", "J",
         _ENERGY + "test_potential_energy_vs_pinocchio", rand_only=True),
-    Row("(7)", "(p, p', p'') vs trajectories.PackagingParabola", "(7)", "(7)", "m, m/s, m/s^2",
-        _CONTROL + "test_eq7_packaging_path", move_only=True),
+    Row("(7)", "end points vs the paper's start and end points of M", "(7) boundary",
+        "(7) boundary", "m", _CONTROL + "test_eq7_against_its_end_conditions", move_only=True),
+    Row("(7)", "velocity and acceleration at t = 0 and t = tau", "(7) end rates",
+        "(7) end rates", "m/s, m/s^2", _CONTROL + "test_eq7_against_its_end_conditions",
+        move_only=True),
+    Row("(7)", "p', p'' vs central differences of p, h = 1e-4 s", "(7) derivatives",
+        "(7) derivatives", "m/s, m/s^2", _CONTROL + "test_eq7_against_its_end_conditions",
+        move_only=True),
+    Row("(7)", "consistency: (p, p', p'') vs trajectories.PackagingParabola", "(7)", "(7)",
+        "m, m/s, m/s^2", _CONTROL + "test_eq7_packaging_path", move_only=True),
     *(Row(eq, f"left-hand side, {what} rows, vs Pinocchio's rnea", f"{eq} printed",
-          f"{eq} corrected", unit, _DYNAMICS + "test_eq8_14_left_hand_sides_vs_pinocchio")
+          f"{eq} corrected", unit, _LHS_TEST)
       for eq, what, unit in (("(8)", "delta_i", "N m"), ("(9)", "phi_i", "N m"),
                              ("(10)", "x_M", "N"), ("(11)", "y_M", "N"), ("(12)", "z_M", "N"),
                              ("(14)", "l_i", "N"))),
-    *(Row("(13)", f"{name} vs Pinocchio full (gripper held)", f"{name} printed",
+    *(Row("(13)", f"{name} vs Pinocchio full, project's order (gripper held)", f"{name} printed",
           f"{name} corrected", "N m", _DYNAMICS + "test_eq13_servo_torques_vs_pinocchio")
       for name in ("T_psi", "T_alpha", "T_beta")),
+    Row("(13)", "lambda_10 vs Pinocchio full, project's order (gripper held)",
+        "lambda_10 printed, project order", "lambda_10 corrected, project order", "N m",
+        _ORDERS_TEST),
+    *(Row("(13)", f"{name} vs the rigid-body Lagrange equations, paper's order (gripper held)",
+          f"{name} printed, paper order", f"{name} corrected, paper order", "N m", _ORDERS_TEST)
+      for name in ("lambda_10", "T_psi", "T_alpha", "T_beta")),
+    Row("(13)", "the rigid-body Lagrange equations, project's order, vs Pinocchio full",
+        "rigid body, project order", "rigid body, project order", "N m", _ORDERS_TEST),
     Row("(13)", "lambda_10 = 0 (corrected reduced route) vs Pinocchio full; corrected: with the "
         "gamma equation", "simplification", "F full corrected", "N",
         _DYNAMICS + "test_full_model_simplification"),
-    *(Row(f"({16 + i})", f"F_{i + 1} vs Pinocchio reduced", f"F{i + 1} printed",
-          f"F{i + 1} corrected", "N", _DYNAMICS + "test_eq16_18_forces_vs_pinocchio_reduced")
+    Row("(15)", "Cramer's rule vs the exact solution, normwise relative (corrected: LU)",
+        "(15) Cramer", "(15) LU", "-", "tests/paper/test_cramer.py::test_eq15_cramer_and_lu_vs_exact"),
+    *(Row(f"({16 + i})", f"F_{i + 1} formula alone (exact state and lambda) vs Pinocchio reduced",
+          f"F{i + 1} formula printed", f"F{i + 1} corrected", "N", _FORCES_TEST)
       for i in range(3)),
-    Row("(16)-(18)", "F printed minus its friction-term error (-2 xi l_1', 0, -xi l_3'): the "
-        "effect of (8), (9), (11)", "F printed non-friction", "F1 corrected", "N",
-        _DYNAMICS + "test_eq16_18_forces_vs_pinocchio_reduced"),
+    *(Row(f"({16 + i})", f"F_{i + 1} of the printed route vs Pinocchio reduced",
+          f"F{i + 1} printed", f"F{i + 1} corrected", "N", _FORCES_TEST)
+      for i in range(3)),
+    Row("(16)-(18)", "printed route's F minus its friction-term error (-2 xi l_1', 0, -xi l_3'): "
+        "the effect of (8), (9), (11)", "F printed non-friction", "F1 corrected", "N",
+        _FORCES_TEST),
     Row("(16)-(18)", "F vs Pinocchio full (corrected: + the gamma equation)", "F full printed",
         "F full corrected", "N", _DYNAMICS + "test_full_model_simplification"),
     Row("(5), (15)", "J_f^T lambda vs Pinocchio reduced (12 coordinates)", "gcf reduced printed",
@@ -115,12 +148,13 @@ ROWS: tuple[Row, ...] = (
         "delta corrected", "rad", _ANGLES_TEST),
     Row("angles", "max |f_k| of (4) with the printed delta_i (the paper contradicts its (4))",
         "delta in (4)", "(4) f", "m", _ANGLES_TEST),
-    Row("angles", "phi_i (corrected) vs Pinocchio's IK", "phi corrected", "phi corrected", "rad",
-        _ANGLES_TEST),
-    Row("(19)-(20)", "deviation under (20) vs the solution (1 + w t) e^(-w t) of (19)",
-        "(19)-(20)", "(19)-(20)", "m", _CONTROL + "test_eq19_20_compensating_law",
+    Row("angles", "printed phi_i: smallest |arcsin argument| - 1 (corrected: phi_i vs "
+        "Pinocchio's IK)", "phi printed excess", "phi corrected", "-, rad",
+        _GEOMETRY + "test_printed_phi_undefined_over_the_whole_stroke"),
+    Row("(19)-(20)", "consistency: a perfect plant l'' = (20) vs the solution (1 + w t) e^(-w t) "
+        "of (19)", "(19)-(20)", "(19)-(20)", "m", _CONTROL + "test_eq19_20_compensating_law",
         move_only=True),
-    Row("(21)", "u_i along the move vs (21) with Pinocchio's F", "(21) printed",
+    Row("(21)", "consistency: u_i of the route vs (21) with Pinocchio's F", "(21) printed",
         "(21) corrected", "V", _CONTROL + "test_eq21_voltages", move_only=True),
 )
 

@@ -20,14 +20,32 @@ import numpy as np
 
 from tripod.model.robot import Tripod, TripodInverseDynamics
 from tripod.paper.control import along_move
-from tripod.paper.dynamics import RouteResult, route
+from tripod.paper.cramer import exact_solve
+from tripod.paper.dynamics import (
+    DEPENDENT,
+    RouteResult,
+    equation_lhs,
+    route,
+    solve_multipliers,
+    system_matrix,
+)
 from tripod.paper.energy import gripper_inertias
 from tripod.paper.geometry import PaperState, kinematic_state, random_points
 from tripod.parameters import Parameters
 from tripod.trajectories import PackagingParabola
 from tripod.trajectories.dynamics_along import MotionDynamics, inverse_dynamics_along
 
-__all__ = ["EvidenceContext", "MaxErrors", "Sample", "pinocchio_mass_matrix"]
+__all__ = ["ACCELERATION_RANGE", "GRIPPER_ANGLE_RANGE", "GRIPPER_RATE_RANGE", "GRIPPER_STRIDE",
+           "VELOCITY_RANGE", "EvidenceContext", "MaxErrors", "Sample", "pinocchio_mass_matrix"]
+
+#: Half-widths of the uniform draws of the random states: velocity of M (m/s) and acceleration
+#: (m/s^2) per axis; for the energy checks, the gripper angles (rad) and rates (rad/s).
+VELOCITY_RANGE, ACCELERATION_RANGE = 0.3, 3.0
+GRIPPER_ANGLE_RANGE, GRIPPER_RATE_RANGE = 1.0, 2.0
+
+#: Stride through the move's samples for the rigid-body Lagrange equations of the node and the
+#: gripper (each costs ~3 ms per sample and joint order): 41 of the 161 samples.
+GRIPPER_STRIDE = 4
 
 
 @dataclass(frozen=True)
@@ -82,10 +100,11 @@ class EvidenceContext:
         # The draws, in this order, are part of the documented numbers: motions, energy states,
         # anisotropic inertias.
         self.motions = [("move", P[k], dP[k], ddP[k]) for k in range(samples)]
-        self.motions += [("rand", p, rng.uniform(-0.3, 0.3, 3), rng.uniform(-3.0, 3.0, 3))
+        vr, ar, gr, wr = VELOCITY_RANGE, ACCELERATION_RANGE, GRIPPER_ANGLE_RANGE, GRIPPER_RATE_RANGE
+        self.motions += [("rand", p, rng.uniform(-vr, vr, 3), rng.uniform(-ar, ar, 3))
                          for p in self.points]
-        self._energy_draws = [(rng.uniform(-1.0, 1.0, 3), rng.uniform(-0.3, 0.3, 3),
-                               rng.uniform(-2.0, 2.0, 3)) for _ in self.points]
+        self._energy_draws = [(rng.uniform(-gr, gr, 3), rng.uniform(-vr, vr, 3),
+                               rng.uniform(-wr, wr, 3)) for _ in self.points]
         self._anisotropic_draws = [
             ([float(rng.uniform(0.0005, 0.01)) for _ in range(15)], rng.uniform(-1.0, 1.0, 3),
              rng.uniform(-1.0, 1.0, 7)) for _ in self.points[:8]]
@@ -106,6 +125,28 @@ class EvidenceContext:
     def move_samples(self) -> list[Sample]:
         """The samples of the packaging move, in time order."""
         return [s for s in self.samples if s.where == "move"]
+
+    @cached_property
+    def gripper_samples(self) -> list[Sample]:
+        """The samples of the node and gripper equations in both joint orders: every
+        :data:`GRIPPER_STRIDE`-th sample of the move (both ends included when the stride divides
+        ``samples - 1``) and every random one."""
+        move = self.move_samples[::GRIPPER_STRIDE]
+        return move + [s for s in self.samples if s.where == "rand"]
+
+    @cached_property
+    def solver_errors(self) -> list[tuple[float, float]]:
+        """(15) at each sample: the normwise relative errors (LU, Cramer) of the lambda-system
+        of the corrected route against :func:`tripod.paper.cramer.exact_solve`."""
+        out = []
+        for s in self.samples:
+            A = system_matrix(self.params, s.x)
+            c = equation_lhs(self.params, s.x, s.w, s.acc, printed=False)[DEPENDENT]
+            xe = exact_solve(A, c)
+            n = np.abs(xe).max()
+            out.append(tuple(float(np.abs(solve_multipliers(A, c, method=m) - xe).max() / n)
+                             for m in ("lu", "cramer")))
+        return out
 
     @cached_property
     def reduced_dynamics(self) -> list[TripodInverseDynamics]:

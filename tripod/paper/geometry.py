@@ -32,6 +32,8 @@ __all__ = [
     "constraint_jacobian",
     "constraint_drift",
     "programmed_angles",
+    "programmed_angle_arguments",
+    "printed_phi_bound",
     "kinematic_state",
     "random_points",
 ]
@@ -221,6 +223,54 @@ def constraint_drift(params: Parameters, q: Any, v: Any) -> np.ndarray:
 # ----------------------------------------------------------------------------------------------
 # programmed angles (unnumbered, after (18)) and the kinematic state
 # ----------------------------------------------------------------------------------------------
+def programmed_angle_arguments(params: Parameters, lengths: Any, *,
+                               printed: bool) -> np.ndarray:
+    """The arcsin arguments of the programmed angles delta_1..3, phi_1, phi_2 (5,).
+
+    The argument of phi_i depends on delta_i (its cos delta_i); a NaN delta_i gives a NaN
+    argument. See :func:`programmed_angles` for the formulas.
+    """
+    l1, l2, l3 = as_finite_vector(lengths, "lengths", 3)
+    OA, OB = params.OA, params.OB
+    sign = 1.0 if printed else -1.0
+    d_args = np.array([sign * (l2**2 - l3**2) / (4 * OB * l1),
+                       sign * (l2**2 - l3**2 + 4 * OB**2) / (4 * OB * l2),
+                       sign * (l2**2 - l3**2 - 4 * OB**2) / (4 * OB * l3)])
+    if printed:
+        n1 = OA**2 + OB**2 - (l2**2 + l3**2)
+        n2 = -(OA**2) + OB**2 - (l2**2 + l3**2)
+    else:
+        n1 = OA**2 + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
+        n2 = -(OA**2) + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
+    cos_d = np.sqrt(1.0 - np.minimum(d_args[:2] ** 2, 1.0))
+    cos_d[np.abs(d_args[:2]) > 1.0 + (0.0 if printed else 1e-12)] = math.nan
+    with np.errstate(divide="ignore", invalid="ignore"):   # cos delta = 0: an infinite argument
+        p_args = np.array([n1, n2]) / (2 * OA * np.array([l1, l2]) * cos_d)
+    return np.concatenate([d_args, p_args])
+
+
+def printed_phi_bound(params: Parameters) -> tuple[float, float]:
+    """The smallest |arcsin argument| of the printed phi_1, phi_2 over the whole stroke.
+
+    For every l_i in [l_min, l_max] and any delta_i (|cos delta_i| <= 1), the printed numerators
+    have |n_1| >= 2 l_min^2 - OA^2 - OB^2 and |n_2| >= 2 l_min^2 + OA^2 - OB^2 and the
+    denominators |2 OA l_i cos delta_i| <= 2 OA l_max, so
+
+        |arg phi_1| >= (2 l_min^2 - OA^2 - OB^2) / (2 OA l_max),
+        |arg phi_2| >= (2 l_min^2 + OA^2 - OB^2) / (2 OA l_max).
+
+    Above 1, the printed phi_i are undefined at every length of the stroke. (The phi_1 bound is
+    attained at l_1 = l_max, l_2 = l_3 = l_min, where the printed delta_1 = 0.)
+
+    Returns:
+        (bound for phi_1, bound for phi_2); ``nan`` where a numerator may vanish (the bound
+        does not apply).
+    """
+    OA, OB, lo, hi = params.OA, params.OB, params.l_min, params.l_max
+    n1, n2 = 2 * lo**2 - OA**2 - OB**2, 2 * lo**2 + OA**2 - OB**2
+    return tuple(n / (2 * OA * hi) if n > 0 else math.nan for n in (n1, n2))
+
+
 def programmed_angles(params: Parameters, lengths: Any, *, printed: bool) -> np.ndarray:
     """The programmed Cardan angles delta_i, phi_i in terms of the leg lengths.
 
@@ -244,11 +294,9 @@ def programmed_angles(params: Parameters, lengths: Any, *, printed: bool) -> np.
 
     Returns:
         (6,) array (delta_1..3, phi_1..3), rad. An arcsin argument outside [-1, 1] gives NaN
-        (the printed phi formulas do so everywhere in the workspace).
+        (the printed phi formulas do so over the whole stroke: :func:`printed_phi_bound`).
     """
-    l1, l2, l3 = as_finite_vector(lengths, "lengths", 3)
-    OA, OB = params.OA, params.OB
-    sign = 1.0 if printed else -1.0
+    args = programmed_angle_arguments(params, lengths, printed=printed)
 
     def asin(x):
         # corrected: an argument beyond +-1 by round-off only (1e-12) is clipped
@@ -256,17 +304,7 @@ def programmed_angles(params: Parameters, lengths: Any, *, printed: bool) -> np.
             x = math.copysign(1.0, x)
         return math.asin(x) if abs(x) <= 1.0 else math.nan
 
-    d1 = asin(sign * (l2**2 - l3**2) / (4 * OB * l1))
-    d2 = asin(sign * (l2**2 - l3**2 + 4 * OB**2) / (4 * OB * l2))
-    d3 = asin(sign * (l2**2 - l3**2 - 4 * OB**2) / (4 * OB * l3))
-    if printed:
-        n1 = OA**2 + OB**2 - (l2**2 + l3**2)
-        n2 = -(OA**2) + OB**2 - (l2**2 + l3**2)
-    else:
-        n1 = OA**2 + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
-        n2 = -(OA**2) + OB**2 + l1**2 - 0.5 * (l2**2 + l3**2)
-    p1 = asin(n1 / (2 * OA * l1 * math.cos(d1)))
-    p2 = asin(n2 / (2 * OA * l2 * math.cos(d2)))
+    d1, d2, d3, p1, p2 = (asin(x) for x in args)
     return np.array([d1, d2, d3, p1, p2, p2])
 
 

@@ -1,4 +1,5 @@
-"""The paper's figures, reproduced: Fig. 4 (F_i), Fig. 5 (T_psi), voltages and lengths.
+"""Recomputed analogues of the paper's figures (its images are not in its text): Fig. 4 (F_i),
+Fig. 5 (T_psi), voltages and lengths.
 
 Each figure draws, on the same axes, the paper's route with the formulas as printed, the same
 route corrected (:mod:`tripod.paper`) and the Pinocchio model (:class:`tripod.Tripod`), along

@@ -10,7 +10,7 @@
 #define TRIPOD_N_RESIDUAL 10
 #define TRIPOD_NQ_REDUCED 12
 #define TRIPOD_N_TREE_REDUCED 159
-#define TRIPOD_N_CTRL 7
+#define TRIPOD_N_CTRL 8
 #define TRIPOD_X 9
 #define TRIPOD_Z 11
 #define TRIPOD_ROD0 2
