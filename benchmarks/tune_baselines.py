@@ -47,6 +47,20 @@ def _git() -> dict[str, Any]:
     return {"commit": head, "dirty": dirty}
 
 
+class _Serial:
+    """``map`` in this process (``--jobs 1``), as a context manager like the pool."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    @staticmethod
+    def map(fn, items):
+        return map(fn, items)
+
+
 def _eval(args: tuple[str, dict[str, float] | None, list, float]) -> dict[str, Any]:
     name, draw, specs, dt = args
     space = tuning.SEARCH_SPACES[name]
@@ -54,7 +68,7 @@ def _eval(args: tuple[str, dict[str, float] | None, list, float]) -> dict[str, A
     return {"draw": draw, "kwargs": kwargs, **tuning.evaluate_candidate(name, kwargs, specs, dt)}
 
 
-def tune(name: str, pool: ProcessPoolExecutor, *, quick: bool, seed: int) -> dict[str, Any]:
+def tune(name: str, pool, *, quick: bool, seed: int) -> dict[str, Any]:
     """The search of one controller; returns its JSON entry."""
     n_rand = 2 if quick else tuning.RANDOM_CANDIDATES
     n_loc = 1 if quick else tuning.LOCAL_CANDIDATES
@@ -103,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     old = json.loads(args.out.read_text()) if args.out.exists() else {}
     entries = dict(old.get("controllers", {}))
-    with ProcessPoolExecutor(max_workers=args.jobs) as pool:
+    with (ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else _Serial()) as pool:
         for name in args.controllers:
             t1 = time.perf_counter()
             entry = tune(name, pool, quick=args.quick, seed=args.seed)

@@ -117,3 +117,15 @@ def test_bad_arguments_are_refused():
     env = PackagingEnvV1()
     with pytest.raises(RuntimeError, match="reset"):
         env.step(np.zeros(3))
+
+
+def test_render_rgb_array():
+    """The single env draws a frame of the configured size after reset and after a step."""
+    env = PackagingEnvV1(render_mode="rgb_array", width=160, height=120)
+    env.reset(seed=0)
+    f0 = env.render()
+    env.step(np.zeros(3))
+    f1 = env.render()
+    assert f0.shape == f1.shape == (120, 160, 3) and f0.dtype == np.uint8
+    assert f0.std() > 0  # not a blank frame
+    env.close()

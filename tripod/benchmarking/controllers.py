@@ -53,20 +53,21 @@ def tuned_gains(name: str) -> dict[str, Any]:
 
 
 def make_controller(name: str, params: Parameters | None = None, *, control_dt: float = 1e-3,
-                    **overrides: Any):
+                    tuned: bool = True, **overrides: Any):
     """A fresh controller of :data:`CONTROLLERS` assuming ``params`` (nominal when ``None``).
 
     Args:
         name: One of :data:`CONTROLLERS`.
         params: The parameters the controller assumes.
         control_dt: Its control period, s.
-        **overrides: Keyword arguments of the controller's class over the tuned gains (the
-            tuning search uses them).
+        tuned: Start from the tuned gains (default); ``False``: from the class's defaults (the
+            tuning search, so that a candidate never inherits an earlier result).
+        **overrides: Keyword arguments of the controller's class over those gains.
 
     Raises:
         ParameterError: unknown name.
     """
-    kw = {**tuned_gains(name), **overrides}
+    kw = {**(tuned_gains(name) if tuned else {}), **overrides}
     factories: dict[str, Callable[[], Any]] = {
         "compensating-full": lambda: CompensatingController("full", params, control_dt=control_dt,
                                                             **kw),

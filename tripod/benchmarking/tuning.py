@@ -121,7 +121,7 @@ def evaluate_candidate(name: str, kwargs: dict[str, Any],
         ``objective_mm`` (mean RMS error of E, a failure counting :data:`FAILURE_SCORE_MM`),
         ``failures`` and ``per_condition_mm`` (the mean per condition).
     """
-    ctrl = make_controller(name, control_dt=control_dt, **kwargs)
+    ctrl = make_controller(name, control_dt=control_dt, tuned=False, **kwargs)
     per: dict[str, list[float]] = {}
     failures = 0
     for cond, spec in specs:
