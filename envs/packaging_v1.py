@@ -121,9 +121,16 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
     History entries before the start of the episode are 0.
 
     ## Rewards
-    *tracking + effort + smoothness + termination*, as v0 except *effort* =
-    $-w_{effort} \overline{a^2}$, the mean square of the policy's own action (in residual mode
-    the base's voltages are not the policy's to save; in voltage mode a = u / u_max, v0's term).
+    *tracking + effort + smoothness + termination*, as v0 except:
+
+    - *tracking*: $-w_{track} \|E - E_{pr}\|$ / `tracking_scale` (1 mm; v0: 1 cm): the base
+      controllers of v1 track to a few tenths of a millimetre, where a centimetre scale would
+      leave the tracking term smaller than the effort of a useful residual;
+    - *effort*: $-w_{effort} \overline{a^2}$, the mean square of the policy's own action (in
+      residual mode the base's voltages are not the policy's to save; in voltage mode
+      a = u / u_max, v0's term);
+    - *termination*: $-$(`termination_penalty` $+ w_{track}$ (`max_tracking_error` /
+      `tracking_scale`) $n_{left}$), v0's cost-to-go on v1's scale.
 
     ## Arguments
     v0's (:class:`envs.packaging.PackagingEnv`; `plant_backend` and `render_mode` excluded,
@@ -137,6 +144,7 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
     | `randomize_noise`        | **bool**  | `True`           | draw the noise level per episode  |
     | `noise_range`            | **tuple** | `(0.0, 1e-4)`    | noise std range, m                |
     | `zero_noise_probability` | **float** | `0.25`           | share of noise-free episodes      |
+    | `tracking_scale`         | **float** | `0.001`          | error of a unit tracking cost, m  |
 
     `base="paper"` is the compensating law (19)-(21) with the reduced model, the paper's gains
     and the programmed hold prediction; `"integral"`, `"adaptive"` and `"dob"` are the
@@ -149,7 +157,7 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
 
     ## Version History
     * v1: observation with integral, history and the base's voltage; effort on the policy's
-      action; base controller selectable, default the tuned disturbance observer; noise randomised
+      action; tracking cost per millimetre; base controller selectable, default the tuned disturbance observer; noise randomised
       including zero; payload and friction randomised by default; the paper's law with the
       programmed hold prediction (v0 keeps tripod 0.1's commanded one).
     * v0: :class:`envs.packaging.PackagingEnv`.
@@ -158,7 +166,8 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
         num_envs: Number of sub-envs (>= 1).
         max_episode_steps, autoreset_mode, threads: As for
             :class:`envs.vector.PackagingVectorEnv`.
-        base, history, randomize_noise, noise_range, zero_noise_probability: See the table.
+        base, history, randomize_noise, noise_range, zero_noise_probability, tracking_scale:
+            See the table.
         **env_kwargs: v0's arguments.
 
     Raises:
@@ -167,11 +176,16 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
 
     def __init__(self, num_envs: int, *, base: str = "dob", history: int = DEFAULT_HISTORY,
                  randomize_noise: bool = True, noise_range: tuple[float, float] = (0.0, 1e-4),
-                 zero_noise_probability: float = 0.25, threads: int = 1, **env_kwargs: Any):
+                 zero_noise_probability: float = 0.25, tracking_scale: float = 1e-3,
+                 threads: int = 1, **env_kwargs: Any):
         if base not in BASES:
             raise ParameterError(f"base must be one of {BASES}, got {base!r}")
         if isinstance(history, bool) or not isinstance(history, int) or not 0 <= history <= 50:
             raise ParameterError(f"history must be an integer in 0 .. 50, got {history!r}")
+        if not (isinstance(tracking_scale, (int, float)) and math.isfinite(tracking_scale)
+                and tracking_scale > 0):
+            raise ParameterError(f"tracking_scale must be a length > 0 m, got {tracking_scale!r}")
+        self.tracking_scale = float(tracking_scale)
         env_kwargs.setdefault("randomize_payload", True)
         env_kwargs.setdefault("randomize_friction", True)
         self._v1 = {"randomize_noise": randomize_noise, "noise_range": noise_range,
@@ -249,8 +263,13 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
         return np.clip(u, -c.u_max, c.u_max), targets, bad
 
     def _rewards(self, a, u, err, terminated):
-        track, _, smooth, term = super()._rewards(a, u, err, terminated)
-        effort = -self.cfg.effort_weight * np.mean(a * a, axis=1)
+        c, scale = self.cfg, self.tracking_scale
+        _, _, smooth, _ = super()._rewards(a, u, err, terminated)
+        track = -c.tracking_weight * (np.minimum(err, c.max_tracking_error) / scale)
+        effort = -c.effort_weight * np.mean(a * a, axis=1)
+        steps_left = np.maximum(0, c._n_steps - self.k)
+        term = np.where(terminated, -(c.termination_penalty + c.tracking_weight
+                                      * (c.max_tracking_error / scale) * steps_left), 0.0)
         return track, effort, smooth, term
 
     def _after_step(self, a: np.ndarray, live: np.ndarray, e_before: np.ndarray) -> None:

@@ -64,6 +64,7 @@ def test_observation_carries_integral_history_and_base_voltage():
         obs, _, _, _, info = env.step(a)
         z += 0.01 * env._e_l()[0]
         assert info["reward_effort"][0] == pytest.approx(-0.1 * np.mean(a ** 2))
+        assert info["reward_tracking"][0] == pytest.approx(-info["tracking_error"][0] / 1e-3)
     o = obs[0].astype(float)
     col = {n: i for i, n in enumerate(names)}
     for j in (1, 2, 3):
@@ -111,7 +112,8 @@ def test_single_env_is_the_vector_env_with_one_sub_env():
 def test_bad_arguments_are_refused():
     for kw, match in (({"base": "pid"}, "base"), ({"history": -1}, "history"),
                       ({"noise_range": (0.0, -1.0)}, "noise_range"),
-                      ({"zero_noise_probability": 1.5}, "zero_noise_probability")):
+                      ({"zero_noise_probability": 1.5}, "zero_noise_probability"),
+                      ({"tracking_scale": 0.0}, "tracking_scale")):
         with pytest.raises(ParameterError, match=match):
             PackagingV1VectorEnv(1, **kw)
     env = PackagingEnvV1()
