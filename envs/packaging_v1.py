@@ -157,9 +157,10 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
 
     ## Version History
     * v1: observation with integral, history and the base's voltage; effort on the policy's
-      action; tracking cost per millimetre; base controller selectable, default the tuned disturbance observer; noise randomised
-      including zero; payload and friction randomised by default; the paper's law with the
-      programmed hold prediction (v0 keeps tripod 0.1's commanded one).
+      action; tracking cost per millimetre; base controller selectable, default the tuned
+      disturbance observer; noise randomised including zero; payload and friction randomised
+      by default; the paper's law with the programmed hold prediction (v0 keeps tripod 0.1's
+      commanded one).
     * v0: :class:`envs.packaging.PackagingEnv`.
 
     Args:
