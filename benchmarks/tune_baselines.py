@@ -115,13 +115,14 @@ def main(argv: list[str] | None = None) -> int:
               if bad else "error: --jobs must be >= 1", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
+    git = _git()  # the code state at the start, the one the search runs
     old = json.loads(args.out.read_text()) if args.out.exists() else {}
     entries = dict(old.get("controllers", {}))
     with (ProcessPoolExecutor(max_workers=args.jobs) if args.jobs > 1 else _Serial()) as pool:
         for name in args.controllers:
             t1 = time.perf_counter()
             entry = tune(name, pool, quick=args.quick, seed=args.seed)
-            entries[name] = {**entry, "command": shlex.join(["python", *sys.argv]), **_git(),
+            entries[name] = {**entry, "command": shlex.join(["python", *sys.argv]), **git,
                              "wall_clock_s": round(time.perf_counter() - t1, 1),
                              "jobs": args.jobs}
     out = {"protocol": {"control_dt": tuning.TUNING_CONTROL_DT,
