@@ -44,5 +44,5 @@ tripod/Packaging-v1:
   clip_range: 0.2
   ent_coef: 0.0
   policy_kwargs:
-    net_arch: [256, 256]
+    net_arch: [128, 128]
     log_std_init: -1.0

@@ -25,7 +25,9 @@ tripod/Packaging-v0:
 
 # tripod/Packaging-v1: the residual on the best classical controller of the tuning (base), the
 # env's own randomisation (payload, friction, noise including zero). 8 batched sub-envs, two
-# gradient steps per 8 transitions (replay ratio 1/4), evaluated on validation episodes.
+# gradient steps per 8 transitions (replay ratio 1/4), evaluated on validation episodes. Networks
+# of 128 x 128: a 256 x 256 update costs about 16 ms on one core, which put 2e5 steps x 5 seeds
+# beyond the 2-core budget (docs/rl.md).
 tripod/Packaging-v1:
   n_timesteps: 200000
   policy: MlpPolicy
@@ -44,4 +46,4 @@ tripod/Packaging-v1:
   gradient_steps: 2
   ent_coef: auto
   policy_kwargs:
-    net_arch: [256, 256]
+    net_arch: [128, 128]

@@ -46,6 +46,6 @@ tripod/Packaging-v1:
   ent_coef: auto
   top_quantiles_to_drop_per_net: 2
   policy_kwargs:
-    net_arch: [256, 256]
+    net_arch: [128, 128]
     n_critics: 2
     n_quantiles: 25
