@@ -15,7 +15,8 @@ controller** is chosen without the test episodes: the lowest validation objectiv
 (``tripod/benchmarking/tuned_gains.json``, ``validation_objective_mm``). Each learned group is
 compared with it, and with its own base controller, by
 :func:`tripod.benchmarking.paired_comparison` per condition (the per-episode error averaged over
-the group's seeds). ``--profile`` draws the performance profile (the fraction of runs x episodes
+the group's seeds), and with the other tuned controllers on the combined condition.
+``--profile`` draws the performance profile (the fraction of runs x episodes
 whose RMS error is at most tau, against tau; rliable's score distribution) of every controller
 under the combined condition.
 
@@ -103,9 +104,16 @@ def compare(groups: dict[str, list[Path]], baselines: list[str], conditions: lis
     best = best_classical(tuned) if tuned else baselines[0]
     comparisons = []
     for label, runs in groups.items():
+        # the best classical controller and the group's base on every condition, the other
+        # tuned controllers on the combined condition
+        refs = {best: conditions}
         base = _base_of(runs[0])
-        for ref in [best] + ([base] if base in baselines and base != best else []):
-            for c in conditions:
+        if base in baselines:
+            refs[base] = conditions
+        for other in tuned:
+            refs.setdefault(other, [c for c in conditions if c == "combined"])
+        for ref, conds in refs.items():
+            for c in conds:
                 a, b = per_episode[label][c], per_episode[ref][c]
                 if np.shape(a)[1] == np.shape(b)[1]:  # else a failure broke the pairing
                     comparisons.append({"controller": label, "baseline": ref, "condition": c,

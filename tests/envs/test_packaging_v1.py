@@ -131,3 +131,22 @@ def test_render_rgb_array():
     assert f0.shape == f1.shape == (120, 160, 3) and f0.dtype == np.uint8
     assert f0.std() > 0  # not a blank frame
     env.close()
+
+
+def test_random_residual_soak():
+    """64 sub-envs x 640 steps of random full-scale residuals on the compiled integral base
+    (autoresets included): every observation finite and in its box, every reward finite, no
+    episode ended by a non-finite state or a loop residual above 1 mm."""
+    env = PackagingV1VectorEnv(64, base="integral", residual_scale=5.0)
+    env.reset(seed=1)
+    rng = np.random.default_rng(1)
+    ended = 0
+    for _ in range(640):
+        obs, rew, term, trunc, info = env.step(rng.uniform(-1, 1, (64, 3)))
+        assert np.isfinite(obs).all() and np.abs(obs).max() <= 10.0
+        assert np.isfinite(rew).all()
+        reasons = {r for r in info["termination"] if r is not None}
+        assert not any(r.startswith(("event: constraint", "event: non_finite", "non-finite"))
+                       for r in reasons), reasons
+        ended += int((term | trunc).sum())
+    assert ended >= 64  # every sub-env finished at least one episode
