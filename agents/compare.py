@@ -3,8 +3,8 @@ group) against the tuned classical controllers, on the same **test** episodes.
 
     python -m agents.compare --group NAME RUN_DIR [RUN_DIR ...] [--group ...] \\
         [--baselines compensating-reduced integral adaptive dob] [--episodes 20] \\
-        [--conditions ...] [--control-dt 0.01] [--jobs N] [--json PATH] [--markdown PATH] \\
-        [--profile PNG]
+        [--conditions ...] [--control-dt 0.01] [--jobs N] [--checkpoint best|final] \\
+        [--json PATH] [--markdown PATH] [--profile PNG]
 
 Every episode is ``tripod.benchmarking.run_spec`` through :func:`agents.policies.score_policy`
 (the classical controllers by name, a learned run folder as
@@ -36,7 +36,8 @@ from typing import Any
 
 import numpy as np
 
-from agents.policies import ControllerPolicy, LearnedPolicy, score_policy
+from agents.policies import CHECKPOINTS, ControllerPolicy, LearnedPolicy, score_policy
+from agents.runs import git_state
 from tripod import benchmarking as bm
 
 __all__ = ["best_classical", "compare", "main", "performance_profile"]
@@ -55,22 +56,22 @@ def best_classical(names: list[str]) -> str:
     return min(scored, key=scored.get)
 
 
-def _score(args: tuple[str, str, Any, str, int, float]) -> tuple[str, str, list[dict]]:
+def _score(args: tuple[str, str, Any, str, int, float, str]) -> tuple[str, str, list[dict]]:
     """Score one (label, condition, source) on the test episodes; ``source`` a controller name
-    or a run folder."""
-    label, kind, source, condition, n, control_dt = args
+    or a run folder (its ``checkpoint``)."""
+    label, kind, source, condition, n, control_dt, checkpoint = args
     pol = (ControllerPolicy(source, control_dt, label) if kind == "classical"
-           else LearnedPolicy(source, label))
+           else LearnedPolicy(source, label, checkpoint=checkpoint))
     _, per = score_policy(pol, condition, n_episodes=n)
     return label, condition, per
 
 
-def _tasks(groups, baselines, conditions, episodes, control_dt) -> list[tuple]:
+def _tasks(groups, baselines, conditions, episodes, control_dt, checkpoint) -> list[tuple]:
     tasks = []
     for c in conditions:
         k = 1 if bm.is_deterministic(c) else episodes
-        tasks += [(name, "classical", name, c, k, control_dt) for name in baselines]
-        tasks += [(f"{label}#{i}", "learned", str(run), c, k, control_dt)
+        tasks += [(name, "classical", name, c, k, control_dt, checkpoint) for name in baselines]
+        tasks += [(f"{label}#{i}", "learned", str(run), c, k, control_dt, checkpoint)
                   for label, runs in groups.items() for i, run in enumerate(runs)]
     return tasks
 
@@ -89,10 +90,13 @@ def _rows(scores, groups, baselines, conditions, control_dt):
 
 
 def compare(groups: dict[str, list[Path]], baselines: list[str], conditions: list[str],
-            episodes: int, control_dt: float = 0.01, jobs: int = 1) -> dict[str, Any]:
+            episodes: int, control_dt: float = 0.01, jobs: int = 1, checkpoint: str = "best"
+            ) -> dict[str, Any]:
     """Score everything and compare; returns ``rows``, ``comparisons``, ``per_episode``
-    (label -> condition -> (runs, episodes) RMS arrays as lists), ``best_classical``."""
-    tasks = _tasks(groups, baselines, conditions, episodes, control_dt)
+    (label -> condition -> (runs, episodes) RMS arrays as lists), ``best_classical``.
+    ``checkpoint`` is the model of each run folder (:func:`agents.policies.LearnedPolicy`):
+    ``"best"`` (default), the best validation evaluation's, as the protocol selects it."""
+    tasks = _tasks(groups, baselines, conditions, episodes, control_dt, checkpoint)
     if jobs > 1:
         with ProcessPoolExecutor(max_workers=jobs) as pool:
             results = list(pool.map(_score, tasks))
@@ -170,6 +174,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=20, help="test episodes per stochastic condition")
     p.add_argument("--control-dt", type=float, default=0.01)
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--checkpoint", choices=CHECKPOINTS, default="best",
+                   help="model of each run folder: best (validation-selected, default) or final")
     p.add_argument("--json", type=Path)
     p.add_argument("--markdown", type=Path)
     p.add_argument("--profile", type=Path, help="PNG of the performance profile (combined)")
@@ -196,11 +202,21 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: unknown baseline(s) {bad}" if bad else
               "error: --episodes and --jobs must be >= 1", file=sys.stderr)
         return 2
+    git = git_state()  # read at the start: the tree that produced the numbers
     t0 = time.perf_counter()
+    if args.checkpoint == "best":
+        missing = [str(r) for runs in groups.values() for r in runs
+                   if not (r / "best_model.zip").exists()]
+        if missing:
+            print(f"error: no best_model.zip in {missing} (use --checkpoint final)",
+                  file=sys.stderr)
+            return 2
     out = compare(groups, args.baselines, args.conditions, args.episodes, args.control_dt,
-                  args.jobs)
+                  args.jobs, args.checkpoint)
+    out["checkpoint"] = args.checkpoint
     out["command"] = " ".join(["python -m agents.compare", *(argv or sys.argv[1:])])
     out["wall_clock_s"] = round(time.perf_counter() - t0, 1)
+    out.update(git)
     md = (f"Best classical controller (lowest validation objective of the tuning): "
           f"**{out['best_classical']}**\n\n" + bm.markdown_table(out["rows"]) + "\n\n"
           + bm.comparison_table(out["comparisons"]) + "\n")

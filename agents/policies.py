@@ -36,6 +36,7 @@ __all__ = [
     "Policy",
     "ControllerPolicy",
     "LearnedPolicy",
+    "CHECKPOINTS",
     "PolicyController",
     "baseline_policies",
     "score_policy",
@@ -220,8 +221,29 @@ class PolicyControllerV1(_Acting):
 _V1_POLICY_KWARGS = ("action_mode", "control_dt", "physics_dt", "residual_scale", "base", "history")
 
 
+#: Which model of a run folder :func:`LearnedPolicy` loads.
+CHECKPOINTS = ("final", "best")
+
+
+def _checkpoint_files(run_dir: Path, checkpoint: str) -> tuple[Path, Path]:
+    """The model and VecNormalize files of ``checkpoint`` in a run folder."""
+    if checkpoint not in CHECKPOINTS:
+        raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
+    final, best = run_dir / "model.zip", run_dir / "best_model.zip"
+    if checkpoint == "best":
+        if not best.exists():
+            raise FileNotFoundError(f"{run_dir} has no best_model.zip (trained without "
+                                    f"--eval-freq?); use checkpoint='final'")
+        vn = run_dir / "best_vecnormalize.pkl"
+        return best, vn if vn.exists() else run_dir / "vecnormalize.pkl"
+    if not final.exists() and best.exists():  # an interrupted run keeps only its best model
+        return best, run_dir / "best_vecnormalize.pkl" if (
+            run_dir / "best_vecnormalize.pkl").exists() else run_dir / "vecnormalize.pkl"
+    return final, run_dir / "vecnormalize.pkl"
+
+
 def LearnedPolicy(run_dir: str | Path, name: str | None = None, *,
-                  deterministic: bool = True) -> Policy:
+                  deterministic: bool = True, checkpoint: str = "final") -> Policy:
     """A run folder of :mod:`agents.train` as a :class:`Policy` (model, config, VecNormalize).
 
     Args:
@@ -229,19 +251,24 @@ def LearnedPolicy(run_dir: str | Path, name: str | None = None, *,
             (``vecnormalize.pkl`` optional).
         name: Row label (default: the folder name).
         deterministic: Evaluate the policy's mode (default) or sample its actions.
+        checkpoint: ``"final"`` (default): ``model.zip`` and ``vecnormalize.pkl``, the model at
+            the end of training (``best_model.zip`` when there is no final one);
+            ``"best"``: ``best_model.zip`` and ``best_vecnormalize.pkl`` (when saved), the model
+            of the best validation evaluation (the protocol's model selection).
+
+    Raises:
+        ValueError: unknown ``checkpoint``.
+        FileNotFoundError: ``checkpoint="best"`` and the run has no ``best_model.zip``.
     """
     run_dir = Path(run_dir)
+    model_path, vn = _checkpoint_files(run_dir, checkpoint)
     with open(run_dir / "config.yml") as f:
         config = yaml.safe_load(f)
     algo = algo_class(config["algo"])
-    model_path = run_dir / "model.zip"
-    if not model_path.exists() and (run_dir / "best_model.zip").exists():
-        model_path = run_dir / "best_model.zip"
     model = algo.load(model_path, device="cpu")
     given = config.get("env_kwargs_resolved") or config.get("env_kwargs") or {}
     env_id = config.get("env_id", "tripod/Packaging-v0")
     normalizer = None
-    vn = run_dir / "vecnormalize.pkl"
     if vn.exists():
         with open(vn, "rb") as f:
             stats = pickle.load(f)
@@ -253,7 +280,7 @@ def LearnedPolicy(run_dir: str | Path, name: str | None = None, *,
     info_path = run_dir / "train_info.yml"
     meta = {"kind": "learned", "algo": config["algo"], "env_id": env_id,
             "env_kwargs": config.get("env_kwargs"), "run_dir": str(run_dir),
-            "seed": config.get("seed")}
+            "seed": config.get("seed"), "checkpoint": checkpoint, "model_file": model_path.name}
     if info_path.exists():
         with open(info_path) as f:
             meta["train_info"] = yaml.safe_load(f)

@@ -47,7 +47,7 @@ def test_compare_rows_pairs_and_profile(tmp_path):
     group is the per-seed scores of run_spec, and the profile PNG is written."""
     runs = [_run(tmp_path, f"s{i}", i) for i in range(2)]
     out = compare.compare({"tiny": runs}, ["integral", "dob"], ["nominal", "combined"], 2,
-                          control_dt=0.01, jobs=1)
+                          control_dt=0.01, jobs=1, checkpoint="final")
     rows = {(r["controller"], r["condition"]): r for r in out["rows"]}
     assert set(rows) == {(c, k) for c in ("integral", "dob", "tiny")
                          for k in ("nominal", "combined")}
@@ -67,3 +67,6 @@ def test_command_line_refuses_bad_groups(tmp_path, capsys):
     assert compare.main(["--group", "only-a-name"]) == 2
     assert compare.main(["--group", "g", str(tmp_path)]) == 2
     assert "not run folders" in capsys.readouterr().err
+    run = _run(tmp_path, "no_best", 0)           # trained without --eval-freq: no best model
+    assert compare.main(["--group", "g", str(run), "--conditions", "nominal"]) == 2
+    assert "no best_model.zip" in capsys.readouterr().err

@@ -174,6 +174,32 @@ def test_learned_policy_from_run_folder(tmp_path):
                                   model.predict(obs, deterministic=True)[0])
 
 
+def test_learned_policy_checkpoints(tmp_path):
+    """checkpoint="final" loads model.zip, "best" best_model.zip (the validation-selected
+    model); a run with only a best model falls back to it; an unknown checkpoint or a missing
+    best model raises."""
+    run = tmp_path / "td3_two"
+    final = _write_run(run, {"action_mode": "residual"})
+    best = TD3("MlpPolicy", PackagingEnv(), policy_kwargs={"net_arch": [8]}, learning_starts=0,
+               seed=1, device="cpu")
+    best.save(run / "best_model.zip")
+    obs = np.linspace(-1.0, 1.0, 19, dtype=np.float32)
+    act = {k: LearnedPolicy(run, checkpoint=k).make_controller().model.predict(
+        obs, deterministic=True)[0] for k in ("final", "best")}
+    np.testing.assert_array_equal(act["final"], final.predict(obs, deterministic=True)[0])
+    np.testing.assert_array_equal(act["best"], best.predict(obs, deterministic=True)[0])
+    assert not np.array_equal(act["final"], act["best"])       # two different networks
+    assert LearnedPolicy(run, checkpoint="best").meta["model_file"] == "best_model.zip"
+    (run / "model.zip").unlink()
+    assert LearnedPolicy(run).meta["model_file"] == "best_model.zip"
+    with pytest.raises(ValueError, match="checkpoint must be one of"):
+        LearnedPolicy(run, checkpoint="last")
+    (run / "best_model.zip").unlink()
+    _write_run(run, {"action_mode": "residual"})
+    with pytest.raises(FileNotFoundError, match="best_model.zip"):
+        LearnedPolicy(run, checkpoint="best")
+
+
 def test_learned_policy_scores_as_the_env(tmp_path):
     """A tiny TD3 run scored by score_policy has the error of E of the env driven by the same
     model, with its VecNormalize observation statistics applied."""
