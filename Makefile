@@ -1,6 +1,7 @@
 # tripod: developer entry points.  `make demo` and `make test` create .venv when it is missing.
 #
-#   make demo          forces along the packaging move, the figures, the controller comparison
+#   make demo          forces along the packaging move, the time-optimal move, the figures, the
+#                      controller comparison
 #   make test          ruff and lint-imports (the layering), the whole pytest suite, then the
 #                      quick tracking benchmark with its regression guard
 #                      (benchmarks/tracking.py --quick --guard)
@@ -23,7 +24,7 @@ TORCH_PIN ?= torch==2.13.0
 FIGURES_DIR ?= docs/figures
 
 .PHONY: tune tracking train compare
-.PHONY: all demo demo-forces demo-figures demo-control test lint pytest bench clean distclean \
+.PHONY: all demo demo-forces demo-time-optimal demo-figures demo-control test lint pytest bench clean distclean \
 	venv params-md
 
 all: test
@@ -36,10 +37,14 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install -e '.[rl,dev,mujoco,sweep]'
 	touch $@
 
-demo: demo-forces demo-figures demo-control
+demo: demo-forces demo-time-optimal demo-figures demo-control
 
 demo-forces: $(STAMP)
 	$(BIN)/tripod forces --model full --tau 3.2 --samples 33
+
+# The fastest packaging move within the LA36 ratings (docs/time_optimal.md; about 3 s).
+demo-time-optimal: $(STAMP)
+	$(BIN)/tripod optimize-time --model full --margin 1.0 --samples 11
 
 demo-figures: $(STAMP)
 	$(BIN)/tripod figures --out $(FIGURES_DIR)

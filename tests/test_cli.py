@@ -17,6 +17,7 @@ import os
 import runpy
 import subprocess
 import sys
+import time
 import types
 import warnings
 from pathlib import Path
@@ -278,10 +279,18 @@ def fake_figures(monkeypatch):
         path.write_bytes(b"png")
         return [path]
 
+    def make_time_optimal_figures(out_dir, params=None):
+        module.calls.append(("make_time_optimal_figures", Path(out_dir), params))
+        path = Path(out_dir) / "phase.png"
+        path.write_bytes(b"png")
+        return [path]
+
     module.forces_along_move = forces_along_move
     module.make_figures = make_figures
+    module.make_time_optimal_figures = make_time_optimal_figures
     monkeypatch.setattr(cli, "forces_along_move", forces_along_move)
     monkeypatch.setattr(cli, "make_figures", make_figures)
+    monkeypatch.setattr(cli, "make_time_optimal_figures", make_time_optimal_figures)
     return module
 
 
@@ -314,12 +323,14 @@ def test_model_errors_exit_1_with_the_message(fake_figures):
 
 
 def test_figures_writes_into_the_given_directory(fake_figures, tmp_path):
-    """figures --out DIR creates DIR, calls make_figures(DIR) and lists the written files."""
+    """figures --out DIR creates DIR, calls make_figures(DIR) and make_time_optimal_figures(DIR)
+    and lists the written files."""
     out_dir = tmp_path / "new" / "figs"
     code, out, err, _ = _run(["figures", "--out", str(out_dir)])
     assert code == 0, err
-    assert fake_figures.calls == [("make_figures", out_dir, None)]
-    assert out.split() == [str(out_dir / "fig.png")]
+    assert fake_figures.calls == [("make_figures", out_dir, None),
+                                  ("make_time_optimal_figures", out_dir, None)]
+    assert out.split() == [str(out_dir / "fig.png"), str(out_dir / "phase.png")]
     assert (out_dir / "fig.png").read_bytes() == b"png"
 
 
@@ -433,3 +444,147 @@ def test_console_script_in_a_subprocess():
     ref, _ = _forces_json("reduced", 1.0, 33)
     for key in ("t", "l", "ldot", "F"):
         np.testing.assert_allclose(obj[key], ref[key], rtol=1e-12, atol=1e-12, err_msg=key)
+
+
+# --------------------------------------------------------------------------------------------
+# tripod optimize-time
+# --------------------------------------------------------------------------------------------
+OPTIMIZE_KEYS = ("duration_s", "paper_law_min_tau_s", "margin", "model", "t", "s", "sdot", "l",
+                 "ldot", "F", "u")
+
+
+@functools.lru_cache(maxsize=None)
+def _optimize_json(model: str, margin: str) -> dict:
+    code, out, err, _ = _run(["optimize-time", "--model", model, "--margin", margin, "--json"])
+    assert code == 0, err
+    return json.loads(out)
+
+
+@pytest.mark.parametrize("model", ["reduced", "full"])
+def test_optimize_time_json_has_the_durations_and_the_samples(model):
+    """The JSON keys of the issue; the samples are SI and consistent: u = (F + s dl/dt) / r,
+    every peak within the limits at margin 1, s from 0 to 1 at rest, the move (1.411 s) faster
+    than the paper's law at its smallest duration (3.024 s)."""
+    obj = _optimize_json(model, "1.0")
+    assert set(OPTIMIZE_KEYS) <= set(obj)
+    assert obj["model"] == model and obj["margin"] == 1.0
+    n = len(obj["t"])
+    assert n == 101
+    for key in ("l", "ldot", "F", "u"):
+        assert np.asarray(obj[key]).shape == (n, 3), key
+    F, ldot, u = (np.asarray(obj[k]) for k in ("F", "ldot", "u"))
+    np.testing.assert_allclose(u, (F + P.s * ldot) / P.r, rtol=1e-12, atol=1e-12)
+    assert np.abs(ldot).max() <= P.v_max and np.abs(F).max() <= P.F_max
+    assert np.abs(u).max() <= P.u_max
+    assert obj["s"][0] == 0.0 and obj["s"][-1] == 1.0 and obj["sdot"][-1] == 0.0
+    assert obj["t"][-1] == pytest.approx(obj["duration_s"])
+    assert obj["optimal_duration_s"] < obj["duration_s"] < obj["paper_law_min_tau_s"] / 2.1
+    assert obj["paper_law_min_tau_s"] == pytest.approx(3.0242, abs=1e-4)
+
+
+def test_optimize_time_table_and_margin():
+    """The table prints the durations; a smaller margin gives a longer move."""
+    code, out, err, _ = _run(["optimize-time", "--model", "reduced", "--margin", "0.9",
+                              "--samples", "5"])
+    assert code == 0, err
+    assert "optimal duration" in out and "paper's law (7) needs tau >=" in out
+    assert len([ln for ln in out.splitlines() if ln.strip()[:1].isdigit()]) == 5
+    slow = float(out.split("smoothed move ")[1].split(" s")[0])
+    assert slow > _optimize_json("reduced", "1.0")["duration_s"] * 1.05
+
+
+@pytest.mark.parametrize("argv,code,error", [
+    (["--margin", "0"], 2, "ParameterError: parameter 'margin' must lie in (0, 1]"),
+    (["--margin", "1.5"], 2, "ParameterError: parameter 'margin' must lie in (0, 1]"),
+    (["--margin", "nan"], 2, "NonFiniteInputError: parameter 'margin'"),
+    (["--margin", "0.2"], 2, "ParameterError: parameter 'margin' = 0.2 must lie in [0.3122, 1]"),
+    (["--lift", "nan"], 2, "NonFiniteInputError: parameter 'lift'"),
+    (["--lift", "0.5"], 1, "StrokeError: leg 1"),
+    (["--motion", "gripper_reorientation"], 2, "geometric path of M"),
+])
+def test_optimize_time_refuses_bad_input_with_a_named_error(argv, code, error):
+    """Bad input: the library's named error on one line of stderr, no traceback, exit 2 for an
+    argument (margin, NaN, a motion without a path), 1 for the model (a path leaving the
+    workspace); nothing on stdout."""
+    got, out, err, _ = _run(["optimize-time", "--model", "reduced", *argv])
+    assert got == code, err
+    assert error in err and "Traceback" not in err
+    assert err.startswith("tripod optimize-time: error: ") and out == ""
+
+
+def test_optimize_time_full_model_runs_under_30_s_as_a_script():
+    """`tripod optimize-time --model full --margin 1.0 --json` as a subprocess, start-up
+    included, in under the issue's 30 s (measured 2.1 s on an idle core)."""
+    script = _console_script()
+    if script is None:
+        pytest.skip("the `tripod` console script is not installed (pip install -e .)")
+    t0 = time.perf_counter()
+    proc = subprocess.run([str(script), "optimize-time", "--model", "full", "--margin", "1.0",
+                           "--json"], capture_output=True, text=True, timeout=300, check=False)
+    wall = time.perf_counter() - t0
+    assert proc.returncode == 0, proc.stderr
+    assert wall < 30.0
+    obj = json.loads(proc.stdout)
+    assert obj["model"] == "full" and obj["duration_s"] == pytest.approx(1.411, abs=1e-9)
+
+
+def test_optimize_time_convergence_report():
+    """--report convergence: one row per route and grid, the change from the previous grid of
+    the same route. On these coarse grids route 1 changes by -0.016 % from 100 to 200 intervals
+    and lies 1.9e-4 above route 2 at 200 (its first-order error; ``tripod optimize-time --model
+    reduced --report convergence --grids 100 200``): 1e-3 is 5x the larger of the two."""
+    code, out, err, _ = _run(["optimize-time", "--model", "reduced", "--report", "convergence",
+                              "--grids", "100", "200", "--json"])
+    assert code == 0, err
+    rows = json.loads(out)
+    assert [(r["route"], r["grid"]) for r in rows] == [
+        ("reachability", 100), ("reachability", 200), ("transcription", 100), ("transcription", 200)]
+    assert rows[0]["change"] is None and rows[2]["change"] is None
+    assert abs(rows[1]["change"]) < 1e-3
+    assert rows[1]["change"] == pytest.approx(rows[1]["duration_s"] / rows[0]["duration_s"] - 1)
+    assert abs(rows[3]["duration_s"] / rows[1]["duration_s"] - 1) < 1e-3
+
+
+def _fake_closed_loop(threshold: float, calls: list[float]):
+    """A stand-in for one closed-loop episode whose RMS error of E rises through 0.05 mm at
+    ``threshold`` (linear in the margin); a margin of 0.99 fails outright (NaN scores)."""
+
+    def run(robot, path, margin, controller, window, grid):
+        calls.append(margin)
+        failed = margin == 0.99
+        rms = math.nan if failed else 0.05 * margin / threshold
+        return {"controller": controller, "margin": margin, "duration_s": 1.4 / margin,
+                "rms_mm": rms, "max_mm": 5 * rms, "rms_M_mm": rms / 2,
+                "peak_voltage_V": math.nan if failed else 24 * margin, "peak_force_N": 300.0,
+                "saturated_periods": 0, "force_over_rating": 0, "speed_over_rating": 0,
+                "failed": failed}
+
+    return run
+
+
+def test_largest_margin_bisects_to_the_resolution(monkeypatch):
+    """largest_margin brackets the requirement between the known passing and failing margins and
+    bisects to MARGIN_RESOLUTION: with the RMS crossing 0.05 mm at 0.9137 it returns a passing
+    margin within one resolution below it, evaluating only the bisection's margins."""
+    calls: list[float] = []
+    monkeypatch.setattr(cli, "_closed_loop", _fake_closed_loop(0.9137, calls))
+    known = [cli._closed_loop(None, None, m, "c", 0.02, 10) for m in (1.0, 0.9, 0.8)]
+    calls.clear()
+    best = cli.largest_margin("c", known)
+    assert 0.9137 - cli.MARGIN_RESOLUTION <= best["margin"] < 0.9137
+    assert best["rms_mm"] < cli.RMS_REQUIREMENT_MM
+    assert best["evaluations"] == len(calls) and all(0.9 < m < 1.0 for m in calls)
+
+
+def test_closed_loop_report_json_is_strict_with_a_failed_episode(monkeypatch):
+    """A failed episode's NaN scores are null in the JSON of --report closed-loop (strict JSON,
+    no traceback), and the failure counts as not meeting the requirement."""
+    monkeypatch.setattr(cli, "_closed_loop", _fake_closed_loop(0.95, []))
+    code, out, err, _ = _run(["optimize-time", "--report", "closed-loop", "--margins", "0.99",
+                              "0.9", "--controllers", "dob", "--json"])
+    assert code == 0, err
+    obj = json.loads(out)
+    failed = [r for r in obj["rows"] if r["margin"] == 0.99][0]
+    assert failed["failed"] and failed["rms_mm"] is None and failed["peak_voltage_V"] is None
+    best = obj["largest_margin"][0]
+    assert 0.95 - cli.MARGIN_RESOLUTION <= best["margin"] < 0.95

@@ -7,6 +7,11 @@ Subcommands::
     tripod figures --out DIR
     tripod params  [--markdown]
     tripod control --out DIR [--controllers NAME ...]
+    tripod optimize-time --model {full,reduced} --margin M [--samples N] [--json]
+                   [--motion NAME] [--route {reachability,transcription}] [--grid N]
+                   [--window SECONDS] [--lift METRES]
+                   [--report {motions,convergence,closed-loop}] [--margins M ...]
+                   [--grids N ...] [--controllers NAME ...]
 
 ``tripod forces`` samples the packaging move of ``docs/conventions.md`` section 4 (the paper's
 example: a parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
@@ -25,8 +30,21 @@ move (nominal full plant, 1 kHz; ``tripod.sim``) and writes, for each, the track
 of E, the rod forces and the voltages against time as a PNG in DIR, plus a comparison of the
 errors; it prints the benchmark row of each (``docs/tracking.md``).
 
+``tripod optimize-time`` runs a motion's geometric path (the packaging move by default) as fast as
+the rod-speed, force and voltage limits times ``--margin`` allow (:func:`tripod.trajectories.
+optimize_time`, ``docs/time_optimal.md``) and prints the durations (the optimum of the grid, the
+smoothed move, the smallest duration of the paper's law (7) within the same limits) and N samples
+of the move (s, s', l, dl/dt, F, u); ``--json`` prints one JSON object in SI units with the keys
+``duration_s``, ``paper_law_min_tau_s``, ``margin``, ``model`` and the samples ``t``, ``s``,
+``sdot``, ``l``, ``ldot``, ``F``, ``u``. ``--report`` prints a study instead, as a Markdown table
+(``--json``: its rows): ``motions`` (every motion of ``tripod.benchmarking.motions()``),
+``convergence`` (both routes on refined grids) or ``closed-loop`` (the move tracked on the full
+plant by ``--controllers`` at ``--margins``, 1 ms control, and the largest margin at which the
+nominal RMS error of E stays under 0.05 mm).
+
 Exit codes: 0 success (warnings included), 1 a model error (for example a point outside the
-workspace, or a missing optional module), 2 bad arguments.
+workspace, or a missing optional module), 2 bad arguments (for ``optimize-time`` also a margin
+outside (0, 1] or NaN, refused by the library with a named error).
 
 Also runnable as ``python -m tripod`` or ``python -m tripod.cli``.
 """
@@ -38,6 +56,7 @@ import contextlib
 import json
 import math
 import sys
+import time
 import warnings
 from collections.abc import Iterator, Sequence
 from importlib.metadata import version
@@ -46,13 +65,28 @@ from typing import Any
 
 import numpy as np
 
-from tripod.benchmarking import CONTROLLERS, markdown_table
-from tripod.exceptions import ActuatorLimitWarning, TripodError
+from tripod.benchmarking import CONTROLLERS, episodes, make_controller, markdown_table, motions, run_spec
+from tripod.exceptions import ActuatorLimitWarning, NonFiniteInputError, ParameterError, TripodError
+from tripod.model.robot import Tripod
 from tripod.paper.routes import ROUTES, forces_along_move
 from tripod.parameters import PARAMETER_INFO, Parameters
-from tripod.viz.figures import make_figures
+from tripod.trajectories import (
+    PackagingParabola,
+    Trajectory,
+    inverse_dynamics_along,
+    optimal_profile,
+    optimize_time,
+    path_dynamics,
+    path_grid,
+    transcription_profile,
+)
+from tripod.trajectories.time_optimal import DEFAULT_GRID, DEFAULT_WINDOW
+from tripod.trajectories.time_optimal import ROUTES as TIME_OPTIMAL_ROUTES
+from tripod.viz.figures import make_figures, make_time_optimal_figures
 
-__all__ = ["main", "build_parser", "compute_forces", "limit_violations", "parameter_table"]
+__all__ = ["main", "build_parser", "compute_forces", "limit_violations", "parameter_table",
+           "compute_time_optimal", "motion_rows", "convergence_rows", "closed_loop_rows",
+           "largest_margin", "RMS_REQUIREMENT_MM"]
 
 MODELS = ("full", "reduced")
 #: Largest accepted ``--samples`` (a guard against typos such as 1e9).
@@ -270,9 +304,353 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = make_figures(out_dir)
+    paths += make_time_optimal_figures(out_dir)
     for path in paths:
         print(path)
     print(f"{len(paths)} figure(s) written to {out_dir}", file=sys.stderr)
+    return 0
+
+
+# --------------------------------------------------------------------------------------------
+# time-optimal move
+# --------------------------------------------------------------------------------------------
+#: The paper's requirement on the nominal RMS error of E, mm (``docs/time_optimal.md``).
+RMS_REQUIREMENT_MM = 0.05
+#: The studies of ``tripod optimize-time --report``.
+REPORTS = ("motions", "convergence", "closed-loop")
+#: Default margins and controllers of ``--report closed-loop``.
+CLOSED_LOOP_MARGINS = (1.0, 0.95, 0.9, 0.8)
+CLOSED_LOOP_CONTROLLERS = ("compensating-full", "compensating-reduced", "dob")
+#: Default grids of ``--report convergence``.
+CONVERGENCE_GRIDS = (250, 500, 1000, 2000)
+#: Resolution of the margin search of :func:`largest_margin`.
+MARGIN_RESOLUTION = 0.005
+_CONTROL_DT = 1e-3  # the paper's control period (docs/conventions.md section 6)
+
+
+def _real_arg(text: str) -> float:
+    """argparse type of the real options of ``optimize-time``: any float, NaN included, so that
+    the library's validation names the parameter and its range."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def _motion(name: str, params: Parameters, lift: float | None) -> Trajectory:
+    """The motion ``name`` of :func:`tripod.benchmarking.motions` (the packaging move with
+    ``lift`` when given)."""
+    if name == "packaging":
+        return PackagingParabola.from_params(params, lift=lift)
+    if lift is not None:
+        raise ParameterError(f"parameter 'lift' applies to the packaging move only, not to {name!r}")
+    return motions(params)[name]
+
+
+def compute_time_optimal(model: str = "full", margin: float = 1.0, samples: int = 101,
+                  motion: str = "packaging", route: str = "reachability",
+                  grid: int = DEFAULT_GRID, window: float = DEFAULT_WINDOW,
+                  lift: float | None = None, params: Parameters | None = None) -> dict[str, Any]:
+    """The data printed by ``tripod optimize-time`` (SI units, JSON-ready).
+
+    Args:
+        model: ``"full"`` or ``"reduced"``.
+        margin: Factor on the three ratings, in (0, 1].
+        samples: Number of equally spaced sample times of the smoothed move, >= 2.
+        motion: A name of :func:`tripod.benchmarking.motions`.
+        route: ``"reachability"`` or ``"transcription"``.
+        grid: Grid intervals.
+        window: Smoothing window, s.
+        lift: Chord clearance of the packaging parabola, m (``None``: the literal (7)).
+        params: Parameter set (v1 when ``None``).
+
+    Returns:
+        A dict with ``duration_s`` (the smoothed move), ``optimal_duration_s`` (the optimum of
+        the grid), ``paper_law_min_tau_s``, ``margin``, ``model`` and the samples ``t``, ``s``,
+        ``sdot``, ``sddot``, ``l``, ``ldot``, ``F``, ``u`` (the forces from the model's inverse
+        dynamics along the smoothed move, the voltages by (21)), and the peaks.
+
+    Raises:
+        ParameterError, NonFiniteInputError: bad margin, lift, grid, window or motion.
+        WorkspaceError: the path leaves the workspace.
+    """
+    if motion not in motions():
+        raise ParameterError(f"parameter 'motion' must be one of {tuple(motions())}, got {motion!r}")
+    robot = Tripod(model, params=params)
+    p = robot.params
+    res = optimize_time(robot, _motion(motion, p, lift), margin, route=route, grid=grid,
+                       window=window)
+    traj = res.trajectory
+    t = traj.times(samples)
+    md = inverse_dynamics_along(robot, traj, t)
+    sig, sd, sdd = traj.path_coordinate(t)
+    u = (md.F + p.s * md.ldot) / p.r
+    lim = res.limits
+    return {
+        "model": model, "motion": motion, "route": route, "margin": lim.margin, "grid": grid,
+        "duration_s": traj.duration, "optimal_duration_s": res.optimal_duration,
+        "smoothing_window_s": traj.law.window, "stretch": traj.law.stretch,
+        "paper_law_min_tau_s": res.paper_law_min_tau,
+        "limits": {"v_max": lim.v_max, "F_max": lim.F_max, "u_max": lim.u_max},
+        "peaks": {"ldot": float(np.abs(md.ldot).max()), "F": float(np.abs(md.F).max()),
+                  "u": float(np.abs(u).max())},
+        "units": {"t": "s", "s": "1", "sdot": "1/s", "sddot": "1/s^2", "l": "m", "ldot": "m/s",
+                  "F": "N", "u": "V"},
+        "t": t.tolist(), "s": sig.tolist(), "sdot": sd.tolist(), "sddot": sdd.tolist(),
+        "l": md.l.tolist(), "ldot": md.ldot.tolist(), "F": md.F.tolist(), "u": u.tolist(),
+    }
+
+
+def _optimize_time_table(obj: dict[str, Any]) -> str:
+    """A readable table (mm, mm/s, N, V) with the durations and the peaks."""
+    lim, peaks = obj["limits"], obj["peaks"]
+    lines = [
+        f"time-optimal {obj['motion']} move (docs/time_optimal.md): model {obj['model']}, "
+        f"margin {obj['margin']:g}, route {obj['route']}, {obj['grid']} grid intervals",
+        f"optimal duration {obj['optimal_duration_s']:.4f} s; smoothed move "
+        f"{obj['duration_s']:.4f} s (window {1e3 * obj['smoothing_window_s']:g} ms, stretch "
+        f"{obj['stretch']:.5f}); the paper's law (7) needs tau >= "
+        f"{obj['paper_law_min_tau_s']:.4f} s within the same limits",
+    ]
+    cols = (["t [s]", "s", "ds/dt [1/s]"] + [f"l{i} [mm]" for i in (1, 2, 3)]
+            + [f"dl{i}/dt [mm/s]" for i in (1, 2, 3)] + [f"F{i} [N]" for i in (1, 2, 3)]
+            + [f"u{i} [V]" for i in (1, 2, 3)])
+    widths = [max(len(c), 8) for c in cols]
+    lines.append("  ".join(c.rjust(w) for c, w in zip(cols, widths, strict=True)))
+    for k in range(len(obj["t"])):
+        row = [f"{obj['t'][k]:.4f}", f"{obj['s'][k]:.5f}", f"{obj['sdot'][k]:.4f}"]
+        row += [f"{1e3 * x:.2f}" for x in obj["l"][k]]
+        row += [f"{1e3 * x:.2f}" for x in obj["ldot"][k]]
+        row += [f"{x:.2f}" for x in obj["F"][k]]
+        row += [f"{x:.3f}" for x in obj["u"][k]]
+        lines.append("  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)))
+    lines.append(
+        f"peak |dl/dt| = {1e3 * peaks['ldot']:.2f} mm/s (limit {1e3 * lim['v_max']:.4g}), "
+        f"peak |F| = {peaks['F']:.1f} N (limit {lim['F_max']:.4g}), "
+        f"peak |u| = {peaks['u']:.3f} V (limit {lim['u_max']:.4g})")
+    return "\n".join(lines)
+
+
+def motion_rows(model: str = "full", margin: float = 1.0, grid: int = DEFAULT_GRID,
+                window: float = DEFAULT_WINDOW) -> list[dict[str, Any]]:
+    """Per motion of :func:`tripod.benchmarking.motions`: its programmed duration, the smallest
+    duration of the paper's law (7) within the limits, the optimal duration by both routes and
+    the smoothed move's; ``None`` where the motion has no geometric path of M."""
+    robot = Tripod(model)
+    rows = []
+    for name, move in motions(robot.params).items():
+        row: dict[str, Any] = {"motion": name, "programmed_s": move.duration}
+        try:
+            res = optimize_time(robot, move, margin, grid=grid, window=window)
+        except ParameterError as exc:
+            rows.append({**row, "paper_law_min_tau_s": None, "optimal_s": None,
+                         "transcription_s": None, "duration_s": None, "note": str(exc)})
+            continue
+        two = transcription_profile(robot, move, res.limits, grid).duration
+        rows.append({**row, "paper_law_min_tau_s": res.paper_law_min_tau,
+                     "optimal_s": res.optimal_duration, "transcription_s": two,
+                     "duration_s": res.duration, "note": ""})
+    return rows
+
+
+def _motion_table(rows: list[dict[str, Any]]) -> str:
+    head = ("motion", "programmed [s]", "paper law min tau [s]", "optimal, reachability [s]",
+            "optimal, transcription [s]", "routes differ", "smoothed move [s]",
+            "paper law / smoothed")
+    lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+    for r in rows:
+        if r["optimal_s"] is None:
+            lines.append(f"| {r['motion']} | {r['programmed_s']:.3g} | " + " | ".join(["n/a"] * 6)
+                         + " |")
+            continue
+        diff = r["transcription_s"] / r["optimal_s"] - 1.0
+        lines.append(f"| {r['motion']} | {r['programmed_s']:.3g} | {r['paper_law_min_tau_s']:.4f} | "
+                     f"{r['optimal_s']:.5f} | {r['transcription_s']:.5f} | {100 * diff:+.3f} % | "
+                     f"{r['duration_s']:.3f} | {r['paper_law_min_tau_s'] / r['duration_s']:.2f} |")
+    return "\n".join(lines)
+
+
+def convergence_rows(model: str = "full", margin: float = 1.0, motion: str = "packaging",
+                     grids: Sequence[int] = CONVERGENCE_GRIDS) -> list[dict[str, Any]]:
+    """The optimal duration of both routes on each grid, with its relative change from the
+    previous grid and the wall-clock time of the computation."""
+    robot = Tripod(model)
+    path = _motion(motion, robot.params, None)
+    rows = []
+    for route in TIME_OPTIMAL_ROUTES:
+        last = None
+        for n in grids:
+            t0 = time.perf_counter()
+            d = optimal_profile(robot, path, margin, route=route, grid=n).duration
+            rows.append({"route": route, "grid": int(n), "duration_s": d,
+                         "change": None if last is None else d / last - 1.0,
+                         "wall_s": time.perf_counter() - t0})
+            last = d
+    return rows
+
+
+def _convergence_table(rows: list[dict[str, Any]]) -> str:
+    lines = ["| route | grid intervals | optimal duration [s] | change from the previous grid | "
+             "wall-clock [s] |", "|---|---:|---:|---:|---:|"]
+    for r in rows:
+        change = "" if r["change"] is None else f"{100 * r['change']:+.4f} %"
+        lines.append(f"| {r['route']} | {r['grid']} | {r['duration_s']:.6f} | {change} | "
+                     f"{r['wall_s']:.2f} |")
+    return "\n".join(lines)
+
+
+def _closed_loop(robot: Tripod, path: Trajectory, margin: float, controller: str,
+                 window: float, grid: int) -> dict[str, Any]:
+    """One nominal episode of ``controller`` along the time-optimal move at ``margin``."""
+    res = optimize_time(robot, path, margin, grid=grid, window=window, quantum=_CONTROL_DT)
+    spec = episodes("nominal", 1)[0]
+    log, sc = run_spec(spec, make_controller(controller, control_dt=_CONTROL_DT), res.trajectory,
+                       control_dt=_CONTROL_DT)
+    rms_M = (float("nan") if log is None else
+             float(1e3 * np.sqrt(np.mean(np.sum((log.p_M - log.p_M_ref) ** 2, axis=1)))))
+    return {"controller": controller, "margin": res.margin, "duration_s": res.duration,
+            "rms_mm": sc["rms_mm"], "max_mm": sc["max_mm"], "rms_M_mm": rms_M,
+            "peak_voltage_V": sc["peak_voltage_V"], "peak_force_N": sc["peak_force_N"],
+            "saturated_periods": sc["voltage_saturations"],
+            "force_over_rating": sc["force_over_rating"],
+            "speed_over_rating": sc["speed_over_rating"], "failed": sc["failed"]}
+
+
+def largest_margin(controller: str, known: Sequence[dict[str, Any]] = (), *,
+                   model_path: tuple[Tripod, Trajectory] | None = None,
+                   window: float = DEFAULT_WINDOW, grid: int = DEFAULT_GRID,
+                   target_mm: float = RMS_REQUIREMENT_MM) -> dict[str, Any]:
+    """The largest margin (the least headroom, hence the fastest move) at which ``controller``
+    tracks the time-optimal move with a nominal RMS error of E under ``target_mm``.
+
+    Starts from the closed-loop rows ``known`` (:func:`closed_loop_rows`): the largest passing
+    margin and the smallest failing one above it bracket the answer, which a bisection narrows
+    to :data:`MARGIN_RESOLUTION`. When no known margin passes, the smallest margin at which the
+    path can be held at rest (rounded up to 1e-4) is tried: if it fails too, the answer is
+    ``None``.
+
+    Returns:
+        ``{"controller", "margin" (or None), "duration_s", "rms_mm", "evaluations"}``; with no
+        passing margin, ``duration_s`` and ``rms_mm`` are those of the smallest margin tried.
+    """
+    robot, path = model_path or (Tripod("full"), PackagingParabola.from_params(Parameters()))
+    rows = {r["margin"]: r for r in known if r["controller"] == controller}
+    evals = 0
+
+    def run(m: float) -> dict[str, Any]:
+        nonlocal evals
+        if m not in rows:
+            rows[m] = _closed_loop(robot, path, m, controller, window, grid)
+            evals += 1
+        return rows[m]
+
+    def ok(r: dict[str, Any]) -> bool:
+        return not r["failed"] and r["rms_mm"] < target_mm
+
+    passing = [m for m, r in rows.items() if ok(r)]
+    lo = max(passing, default=None)
+    if lo is None:
+        need = path_dynamics(robot, path, path_grid(grid)).static_margin(robot.params)
+        lo = math.ceil(need * 1e4) / 1e4
+        if not ok(run(lo)):
+            r = rows[lo]
+            return {"controller": controller, "margin": None, "duration_s": r["duration_s"],
+                    "rms_mm": r["rms_mm"], "smallest_margin_tried": lo, "evaluations": evals}
+    failing = [m for m, r in rows.items() if m > lo and not ok(r)]
+    hi = min(failing, default=None)
+    if hi is None and lo < 1.0:
+        hi = 1.0 if not ok(run(1.0)) else None
+        lo = 1.0 if hi is None else lo
+    while hi is not None and hi - lo > MARGIN_RESOLUTION:
+        mid = round(0.5 * (lo + hi), 6)
+        if ok(run(mid)):
+            lo = mid
+        else:
+            hi = mid
+    r = rows[lo]
+    return {"controller": controller, "margin": lo, "duration_s": r["duration_s"],
+            "rms_mm": r["rms_mm"], "evaluations": evals}
+
+
+def closed_loop_rows(margins: Sequence[float] = CLOSED_LOOP_MARGINS,
+                     controllers: Sequence[str] = CLOSED_LOOP_CONTROLLERS, *,
+                     window: float = DEFAULT_WINDOW, grid: int = DEFAULT_GRID
+                     ) -> list[dict[str, Any]]:
+    """The time-optimal packaging move (full model, margin m) tracked on the nominal full plant
+    at 1 ms by each controller (:func:`tripod.benchmarking.make_controller`, tuned gains): the
+    RMS and largest error of E (mm), the RMS error of M (mm: the part of E's error that is not
+    the gripper's), the peak commanded voltage (V), the peak applied force (N) and the control
+    periods with the voltage saturated or a rating exceeded."""
+    robot = Tripod("full")
+    path = PackagingParabola.from_params(robot.params)
+    return [_closed_loop(robot, path, m, c, window, grid) for m in margins for c in controllers]
+
+
+def _closed_loop_table(rows: list[dict[str, Any]], best: list[dict[str, Any]]) -> str:
+    head = ("controller", "margin", "duration [s]", "RMS E [mm]", "max E [mm]", "RMS M [mm]",
+            "peak abs(u) [V]", "peak abs(F) [N]", "saturated periods",
+            "periods over F_max / v_max", "failed")
+    lines = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+    for r in sorted(rows, key=lambda r: (r["controller"], -r["margin"])):
+        lines.append(f"| {r['controller']} | {r['margin']:g} | {r['duration_s']:.3f} | "
+                     f"{r['rms_mm']:.4f} | {r['max_mm']:.4f} | {r['rms_M_mm']:.4f} | "
+                     f"{r['peak_voltage_V']:.2f} | "
+                     f"{r['peak_force_N']:.1f} | {r['saturated_periods']} | "
+                     f"{r['force_over_rating']} / {r['speed_over_rating']} | "
+                     f"{'yes' if r['failed'] else 'no'} |")
+    lines += ["", f"Largest margin with a nominal RMS error of E under {RMS_REQUIREMENT_MM} mm "
+              f"(resolution {MARGIN_RESOLUTION}):", "",
+              "| controller | margin | duration [s] | RMS E [mm] |", "|---|---:|---:|---:|"]
+    for b in best:
+        if b["margin"] is None:
+            lines.append(f"| {b['controller']} | none >= {b['smallest_margin_tried']:g} | "
+                         f"({b['duration_s']:.3f} at {b['smallest_margin_tried']:g}) | "
+                         f"{b['rms_mm']:.4f} |")
+        else:
+            lines.append(f"| {b['controller']} | {b['margin']:g} | {b['duration_s']:.3f} | "
+                         f"{b['rms_mm']:.4f} |")
+    return "\n".join(lines)
+
+
+def _report(args: argparse.Namespace) -> tuple[Any, str]:
+    """The rows and the Markdown of ``--report``."""
+    if args.report == "motions":
+        rows = motion_rows(args.model, args.margin, args.grid, args.window)
+        return rows, _motion_table(rows)
+    if args.report == "convergence":
+        rows = convergence_rows(args.model, args.margin, args.motion, args.grids)
+        return rows, _convergence_table(rows)
+    rows = closed_loop_rows(args.margins, args.controllers, window=args.window, grid=args.grid)
+    best = [largest_margin(c, rows, window=args.window, grid=args.grid)
+            for c in args.controllers]
+    return {"rows": rows, "largest_margin": best}, _closed_loop_table(rows, best)
+
+
+def _finite_or_none(obj: Any) -> Any:
+    """``obj`` with every NaN or infinite float (the scores of a failed episode) as ``None``, for
+    strict JSON."""
+    if isinstance(obj, dict):
+        return {k: _finite_or_none(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite_or_none(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def _cmd_optimize_time(args: argparse.Namespace) -> int:
+    try:
+        if args.report is None:
+            obj = compute_time_optimal(args.model, args.margin, args.samples, args.motion, args.route,
+                                args.grid, args.window, args.lift)
+            text = json.dumps(obj, allow_nan=False) if args.json else _optimize_time_table(obj)
+        else:
+            rows, table = _report(args)
+            text = json.dumps(_finite_or_none(rows), allow_nan=False) if args.json else table
+    except (ParameterError, NonFiniteInputError) as exc:  # bad arguments: exit 2
+        print(f"tripod optimize-time: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    print(text)
     return 0
 
 
@@ -388,6 +766,45 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--controllers", nargs="+", choices=CONTROLLERS, default=None,
                    metavar="NAME", help=f"subset of {', '.join(CONTROLLERS)} (default: all)")
     p.set_defaults(func=_cmd_control)
+
+    p = sub.add_parser(
+        "optimize-time", help="the fastest run of a path within the actuator limits",
+        description="The time-optimal law of a geometric path (the packaging move by default) "
+        "under |dl/dt| <= m v_max, |F| <= m F_max, |u| <= m u_max per leg (docs/time_optimal.md): "
+        "the durations and N samples of the smoothed move, or a study (--report).")
+    p.add_argument("--model", choices=MODELS, default="full",
+                   help="model variant of docs/conventions.md section 3 (default: %(default)s)")
+    p.add_argument("--margin", type=_real_arg, default=1.0, metavar="M",
+                   help="factor on the three ratings, in (0, 1] (default: %(default)s)")
+    p.add_argument("--samples", type=_samples_arg, default=101, metavar="N",
+                   help="number of sample times of the move, >= 2 (default: %(default)s)")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object in SI units instead of the table")
+    p.add_argument("--motion", choices=tuple(motions()), default="packaging", metavar="NAME",
+                   help="a motion of tripod.benchmarking.motions(): "
+                   f"{', '.join(motions())} (default: %(default)s)")
+    p.add_argument("--route", choices=TIME_OPTIMAL_ROUTES, default="reachability",
+                   help="reachability (controllable sets) or transcription (IPOPT) "
+                   "(default: %(default)s)")
+    p.add_argument("--grid", type=_samples_arg, default=DEFAULT_GRID, metavar="N",
+                   help="number of grid intervals in s (default: %(default)s)")
+    p.add_argument("--window", type=_real_arg, default=DEFAULT_WINDOW, metavar="SECONDS",
+                   help="width of the smoothing window, s (default: %(default)s)")
+    p.add_argument("--lift", type=_real_arg, default=None, metavar="METRES",
+                   help="packaging move only: the parabola's clearance above the chord, m "
+                   "(default: the literal (7))")
+    p.add_argument("--report", choices=REPORTS, default=None,
+                   help="print a study as a Markdown table instead: motions, convergence or "
+                   "closed-loop")
+    p.add_argument("--margins", type=_real_arg, nargs="+", default=list(CLOSED_LOOP_MARGINS),
+                   metavar="M", help="--report closed-loop: the margins (default: %(default)s)")
+    p.add_argument("--grids", type=_samples_arg, nargs="+", default=list(CONVERGENCE_GRIDS),
+                   metavar="N", help="--report convergence: the grids (default: %(default)s)")
+    p.add_argument("--controllers", nargs="+", choices=CONTROLLERS,
+                   default=list(CLOSED_LOOP_CONTROLLERS), metavar="NAME",
+                   help=f"--report closed-loop: a subset of {', '.join(CONTROLLERS)} "
+                   "(default: %(default)s)")
+    p.set_defaults(func=_cmd_optimize_time)
     return parser
 
 

@@ -57,6 +57,15 @@ and E of a motion, and :func:`check_trajectory`), :mod:`~tripod.trajectories.dyn
 (:func:`check_feasibility`: the peak rod speed, actuator force, feed-forward voltage (21) and
 servo torque and speed of a motion on a ``tripod.Tripod``, against the LA36 / servo ratings).
 
+The time-optimal law (``docs/time_optimal.md``): :func:`optimize_time` runs a motion's geometric
+path as fast as the rod-speed, force and voltage limits (times a margin) allow and returns a
+:class:`TimeOptimalTrajectory`; :mod:`~tripod.trajectories.path_coefficients` (the forces affine in
+s'', s'^2 and s', from the model's inverse dynamics), :mod:`~tripod.trajectories.reachability`
+and :mod:`~tripod.trajectories.transcription` (the two routes),
+:mod:`~tripod.trajectories.phase_profile` (the law in the phase plane, its smoothing),
+:mod:`~tripod.trajectories.time_scaling` (uniform time scaling; the smallest duration of the
+paper's law) and :mod:`~tripod.trajectories.intervals` (their set algebra).
+
 Example:
     >>> from tripod.parameters import Parameters
     >>> move = PackagingParabola.from_params(Parameters())
@@ -81,8 +90,19 @@ from tripod.trajectories.lines import (
     VerticalLine,
 )
 from tripod.trajectories.parabola import PackagingParabola
+from tripod.trajectories.path_coefficients import PathDynamics, PathLimits, path_dynamics, path_grid
+from tripod.trajectories.phase_profile import PhaseProfile, SmoothedTimeLaw
+from tripod.trajectories.reachability import ReachabilityResult, reachability_profile
 from tripod.trajectories.reference import ReferenceSamples, check_trajectory, reference_samples
 from tripod.trajectories.reorientation import GripperReorientation
+from tripod.trajectories.time_optimal import (
+    TimeOptimalResult,
+    TimeOptimalTrajectory,
+    optimal_profile,
+    optimize_time,
+)
+from tripod.trajectories.time_scaling import law_min_duration, max_rate
+from tripod.trajectories.transcription import transcription_profile
 
 __all__ = [
     "TrajectorySample",
@@ -103,6 +123,22 @@ __all__ = [
     "check_trajectory",
     "MotionDynamics",
     "inverse_dynamics_along",
+    # the time-optimal law (docs/time_optimal.md)
+    "optimize_time",
+    "optimal_profile",
+    "TimeOptimalTrajectory",
+    "TimeOptimalResult",
+    "PathLimits",
+    "PathDynamics",
+    "path_dynamics",
+    "path_grid",
+    "PhaseProfile",
+    "SmoothedTimeLaw",
+    "reachability_profile",
+    "ReachabilityResult",
+    "transcription_profile",
+    "max_rate",
+    "law_min_duration",
     # deprecated since 0.2 (they return a Line), removed in 0.3
     "PointToPoint",
     "VerticalLine",

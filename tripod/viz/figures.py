@@ -25,13 +25,18 @@ from tripod.paper.cramer import cramer_study
 from tripod.paper.geometry import programmed_angles
 from tripod.paper.routes import forces_along_move
 from tripod.parameters import Parameters
-from tripod.trajectories import PackagingParabola
+from tripod.trajectories import PackagingParabola, inverse_dynamics_along, optimize_time
+from tripod.trajectories.reachability import limit_curves
+from tripod.trajectories.time_scaling import law_samples
 
-__all__ = ["FIGURES", "make_figures"]
+__all__ = ["FIGURES", "make_figures", "TIME_OPTIMAL_FIGURES", "make_time_optimal_figures"]
 
 #: File names written by :func:`make_figures`, in order.
 FIGURES = ("fig4_forces.png", "fig5_T_psi.png", "voltages.png", "lengths.png",
            "programmed_angles.png", "cramer.png")
+
+#: File names written by :func:`make_time_optimal_figures`, in order.
+TIME_OPTIMAL_FIGURES = ("time_optimal_phase_plane.png", "time_optimal_forces.png")
 
 _SAMPLES = 161
 _STYLE = {
@@ -188,6 +193,22 @@ def _cramer_figure(plt: Any, params: Parameters, t: np.ndarray,
     return fig
 
 
+def _prepare(out_dir: Path | str, params: Parameters | None) -> tuple[Any, Parameters, Path]:
+    """pyplot on the Agg backend, the parameter set (v1 when ``None``) and ``out_dir`` (created).
+
+    matplotlib is imported here, not at the top: the file-writing Agg backend must be selected
+    before pyplot is imported, and ``import tripod`` must not import matplotlib.
+    """
+    import matplotlib  # noqa: PLC0415 -- backend selection before pyplot (see above)
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: PLC0415 -- after the backend selection
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return plt, params if params is not None else Parameters(), out_dir
+
+
 def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[Path]:
     """Write the figures as PNG into ``out_dir`` (created if missing).
 
@@ -204,16 +225,7 @@ def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[
     Returns:
         The written paths, in the order of :data:`FIGURES`.
     """
-    # matplotlib is imported here, not at the top: the file-writing Agg backend must be selected
-    # before pyplot is imported, and ``import tripod`` must not import matplotlib.
-    import matplotlib  # noqa: PLC0415 -- backend selection before pyplot (see above)
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt  # noqa: PLC0415 -- after the backend selection
-
-    params = params if params is not None else Parameters()
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    plt, params, out_dir = _prepare(out_dir, params)
     t = np.linspace(0.0, params.tau, _SAMPLES)
     red, full = _route_data(params, t)
     figures = (
@@ -226,3 +238,113 @@ def make_figures(out_dir: Path | str, params: Parameters | None = None) -> list[
     )
     return [_save(plt, build(), out_dir / name)
             for name, build in zip(FIGURES, figures, strict=True)]
+
+
+def _phase_plane_figure(plt: Any, res: Any, params: Parameters) -> Any:
+    """The (s, s') plane (the limit curves, the controllable set, the optimal law, the smoothed
+    move and the paper's law at its smallest duration and at tau), and s''(t) of the optimal law
+    and of the smoothed move over the first and the last 60 ms."""
+    dyn, lim = res.dynamics, res.limits
+    curves = limit_curves(dyn, lim)
+    fig = plt.figure(figsize=(10, 8))
+    grid = fig.add_gridspec(2, 2, height_ratios=(2.2, 1.0))
+    ax = fig.add_subplot(grid[0, :])
+    finite = curves["all"][np.isfinite(curves["all"])]
+    ymax = 1.3 * float(finite.max())
+    top = np.array([K[-1][1] for K in res.reachability.controllable])
+    ax.fill_between(dyn.s, 0.0, top, color="0.88", label="controllable set (route 1)")
+    ax.plot(dyn.s, curves["all"], color="k", lw=3.0, alpha=0.35,
+            label="every limit (maximum velocity curve)")
+    for name, color in (("rod speed", "C0"), ("force", "C1"), ("voltage", "C2")):
+        c = curves[name]
+        shown = "" if np.any(c < ymax) else " (above the plot)"
+        ax.plot(dyn.s, c, color=color, ls="--", lw=1.3,
+                label=f"{name} limit alone (x {lim.margin:g}){shown}")
+    ax.plot(res.profile.s, res.profile.sdot, color="C3", lw=1.6,
+            label=f"time-optimal, {res.optimal_duration:.3f} s")
+    t = res.trajectory.times(4001)
+    sig, sd, sdd = res.trajectory.path_coordinate(t)
+    ax.plot(sig, sd, color="C4", lw=1.2, ls=":",
+            label=f"smoothed move, {res.duration:.3f} s ({1e3 * res.trajectory.law.window:g} ms "
+            "window)")
+    su, s1, _ = law_samples("cycloidal", 2001)
+    for tau, ls in ((res.paper_law_min_tau, "-"), (params.tau, "-.")):
+        ax.plot(su, s1 / tau, color="C5", ls=ls, lw=1.2, label=f"paper's law (7), tau = {tau:.3f} s")
+    ax.set_ylim(0.0, ymax)
+    ax.set_xlim(0.0, 1.0)
+    ax.set_xlabel("path coordinate s")
+    ax.set_ylabel("ds/dt, 1/s")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper right", ncol=2)
+    ax.set_title(f"Packaging move in the phase plane ({res.variant} model, margin {lim.margin:g})")
+    p = res.profile
+    T = res.duration
+    for j, (lo, hi) in enumerate(((0.0, 0.06), (T - 0.06, T))):
+        ax = fig.add_subplot(grid[1, j])
+        ax.stairs(p.sddot, p.times, color="C3", lw=1.2, label="time-optimal (grid)")
+        ax.plot(t, sdd, color="C4", lw=1.2, label="smoothed move")
+        ax.set_xlim(lo, hi)
+        ax.set_xlabel("t, s")
+        ax.set_ylabel("d2s/dt2, 1/s^2")
+        ax.grid(True, alpha=0.3)
+        ax.set_title("start" if j == 0 else "end", fontsize=9)
+        ax.legend(fontsize=7)
+    return fig
+
+
+def _optimal_forces_figure(plt: Any, res: Any, robot: Tripod, params: Parameters) -> Any:
+    """F_i and u_i against time for the smoothed time-optimal move and for the paper's law at its
+    smallest duration, with the scaled limits."""
+    lim = res.limits
+    paper = PackagingParabola.from_params(params.replace(tau=res.paper_law_min_tau))
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6.5), sharey="row")
+    for j, (move, title) in enumerate(
+            ((res.trajectory, f"time-optimal, {res.duration:.3f} s"),
+             (paper, f"paper's law (7), tau_min = {res.paper_law_min_tau:.3f} s"))):
+        t = move.times(401)
+        md = inverse_dynamics_along(robot, move, t)
+        u = (md.F + params.s * md.ldot) / params.r
+        for row, (y, limit, label) in enumerate(((md.F, lim.F_max, "F_i, N"),
+                                                 (u, lim.u_max, "u_i, V"))):
+            ax = axes[row, j]
+            for i in range(3):
+                ax.plot(t, y[:, i], color=_LEG_COLORS[i], label=f"leg {i + 1}")
+            for sign in (1, -1):
+                ax.axhline(sign * limit, color="k", lw=0.8)
+            ax.set_ylabel(label)
+            ax.grid(True, alpha=0.3)
+            if row == 0:
+                ax.set_title(title)
+            else:
+                ax.set_xlabel("t, s")
+        axes[0, j].legend(fontsize=7)
+    fig.suptitle(f"Forces and voltages (21), {res.variant} model, limits x {lim.margin:g}")
+    return fig
+
+
+def make_time_optimal_figures(out_dir: Path | str, params: Parameters | None = None, *,
+                              model: str = "full", margin: float = 1.0) -> list[Path]:
+    """Write the time-optimal figures as PNG into ``out_dir`` (created if missing).
+
+    Files (:data:`TIME_OPTIMAL_FIGURES`): ``time_optimal_phase_plane.png`` (the (s, s') plane of
+    the packaging move: the limit curves of the rod speed, the forces and the voltages, the
+    controllable set, the optimal law, the smoothed move and the paper's law (7) at its smallest
+    duration and at tau) and ``time_optimal_forces.png`` (F_i and u_i against time for the
+    smoothed optimal move and for the paper's law at its smallest duration).
+
+    Args:
+        out_dir: Output directory.
+        params: Parameter set (v1 when ``None``).
+        model: ``"full"`` or ``"reduced"``.
+        margin: Factor on the ratings, in (0, 1].
+
+    Returns:
+        The written paths, in the order of :data:`TIME_OPTIMAL_FIGURES`.
+    """
+    plt, params, out_dir = _prepare(out_dir, params)
+    robot = Tripod(model, params=params)
+    res = optimize_time(robot, PackagingParabola.from_params(params), margin)
+    figures = (lambda: _phase_plane_figure(plt, res, params),
+               lambda: _optimal_forces_figure(plt, res, robot, params))
+    return [_save(plt, build(), out_dir / name)
+            for name, build in zip(TIME_OPTIMAL_FIGURES, figures, strict=True)]
