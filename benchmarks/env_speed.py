@@ -7,7 +7,8 @@ Rows (``--json`` writes them as a list of dicts with the keys ``runner``, ``mode
 
 * ``single``: ``tripod/Packaging-v0`` (``gym.make``, random actions, resets included) on the
   Python plant (``plant_backend="python"``, the reference the ratios divide by) and on the
-  compiled one (the default), both action modes;
+  compiled one (the default), both action modes; the two are measured in alternating turns
+  (:func:`single_env_speeds`), so that a change of the machine's load falls on both alike;
 * ``vector``: :class:`envs.vector.PackagingVectorEnv` with 16, 64 and 256 sub-envs on 1 and 2
   threads (observations, rewards and the residual mode's controller included);
 * ``subproc``: SB3's ``SubprocVecEnv`` of the compiled single env, 2 workers;
@@ -51,8 +52,8 @@ try:  # optional: the [mujoco] extra
 except ImportError:
     mujoco = None
 
-__all__ = ["single_env_speed", "vector_speed", "subproc_speed", "plant_speed", "mujoco_speed",
-           "main"]
+__all__ = ["single_env_speed", "single_env_speeds", "vector_speed", "subproc_speed",
+           "plant_speed", "mujoco_speed", "main"]
 
 ENV_ID = "tripod/Packaging-v0"
 
@@ -83,6 +84,39 @@ def single_env_speed(env_id: str, seconds: float, seed: int = 0, **kwargs) -> fl
     out = _timed(step, seconds, 1)
     env.close()
     return out
+
+
+def single_env_speeds(env_id: str, seconds: float, configs: list[dict], seed: int = 0,
+                      turns: int = 6) -> list[float]:
+    """Steps per second of one env per entry of ``configs`` (``gym.make`` keyword arguments),
+    random actions, resets included, measured in ``turns`` alternating turns of
+    ``seconds / turns`` each (``seconds`` per env in all, after 3 warm-up steps each)."""
+    runs = []
+    for kwargs in configs:
+        env = gym.make(env_id, **kwargs)
+        env.action_space.seed(seed)
+        env.reset(seed=seed)
+        runs.append(env)
+
+    def step(env):
+        _, _, term, trunc, _ = env.step(env.action_space.sample())
+        if term or trunc:
+            env.reset()
+
+    for env in runs:
+        for _ in range(3):
+            step(env)
+    counts, times = [0] * len(runs), [0.0] * len(runs)
+    for _ in range(turns):
+        for i, env in enumerate(runs):
+            t0 = time.perf_counter()
+            while time.perf_counter() - t0 < seconds / turns:
+                step(env)
+                counts[i] += 1
+            times[i] += time.perf_counter() - t0
+    for env in runs:
+        env.close()
+    return [n / t for n, t in zip(counts, times, strict=True)]
 
 
 def vector_speed(n_envs: int, threads: int, seconds: float, **kwargs) -> float:
@@ -181,10 +215,10 @@ def _measure(args) -> list[dict[str, Any]]:
     rows = []
     for mode in ("residual", "voltage"):
         kw = {"action_mode": mode}
-        rows.append({**_row("single", mode, 1, 1, single_env_speed(
-            ENV_ID, args.seconds, plant_backend="python", **kw)), "backend": "python"})
-        rows.append({**_row("single", mode, 1, 1, single_env_speed(ENV_ID, args.seconds, **kw)),
-                     "backend": "compiled"})
+        python, compiled_ = single_env_speeds(ENV_ID, args.seconds,
+                                              [{"plant_backend": "python", **kw}, kw])
+        rows.append({**_row("single", mode, 1, 1, python), "backend": "python"})
+        rows.append({**_row("single", mode, 1, 1, compiled_), "backend": "compiled"})
         for n in (16, 64, 256):
             for th in threads:
                 rows.append(_row("vector", mode, n, th, vector_speed(n, th, args.seconds, **kw)))

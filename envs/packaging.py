@@ -6,6 +6,12 @@ paper's packaging move (7); see :class:`PackagingEnv` for the spaces, rewards an
 (:meth:`PackagingEnv._get_obs`), the reward terms (:meth:`PackagingEnv._get_rew`) and the
 termination (:meth:`PackagingEnv._termination`). The 3-D view is
 :class:`tripod.viz.renderer.TripodRenderer`.
+
+The vector envs compute the observations and rewards of N envs with the array functions
+:func:`observations` and :func:`reward_terms`; the single env computes the same for its one env
+in scalar arithmetic (numpy's per-call cost on 3-vectors was most of its step), with the same
+operations in the same order, so the results are equal to the last bit
+(``tests/envs/test_packaging.py`` holds the two equal; change them together).
 """
 
 from __future__ import annotations
@@ -63,6 +69,11 @@ OBSERVATION_SCALES = np.array(
     [0.005] * 3 + [0.02] * 3 + [0.175] * 3 + [0.16] * 3 + [0.5] * 3 + [1.0] + [1.0] * 3)
 _OBS_BOUND = 10.0
 _INV_SCALE = 1.0 / OBSERVATION_SCALES
+# The observation's entries by origin: readings (0-5), programme (6-14), phase and previous
+# action (15-18); the single env's scalar observation (PackagingEnv._get_obs) uses these.
+_READING_COLUMNS, _PROGRAMME_COLUMNS, _TAIL_COLUMNS = slice(0, 6), slice(6, 15), slice(15, 19)
+# 1 / scale of the entries that change with the readings and the action (0-5, 15-18).
+_INV_LIVE = tuple(_INV_SCALE[_READING_COLUMNS].tolist() + _INV_SCALE[_TAIL_COLUMNS].tolist())
 # Tolerance on the action bounds for float32 rounding of an action at +-1.
 _ACTION_TOL = 1e-6
 # Errors of the controller or the plant that end an episode (termination) instead of raising.
@@ -270,6 +281,7 @@ class PackagingEnv(gym.Env):
         self._ref = _reference(self.params, self.trajectory, self.control_dt)
         self._n_steps = self._ref["l"].shape[0] - 1
         self._l_mid = self.params.l0 + 0.5 * self.params.stroke
+        self._steps = _step_table(self._ref, self._l_mid)
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         self.observation_space = spaces.Box(-_OBS_BOUND, _OBS_BOUND, shape=(len(OBSERVATION_NAMES),),
@@ -282,6 +294,7 @@ class PackagingEnv(gym.Env):
         self._k = 0
         self._prev_action = np.zeros(3)
         self._meas = (np.zeros(3), np.zeros(3))
+        self._start_state = None
         self._renderer = None
 
     # ------------------------------------------------------------------------------------------
@@ -342,22 +355,38 @@ class PackagingEnv(gym.Env):
             self.compensating_controller().reset(self.trajectory)
         self._k = 0
         self._prev_action = np.zeros(3)
-        self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
+        self._meas = self.plant.measure()
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), {"episode_options": ep}
 
     def _initial_state(self) -> tuple[np.ndarray, np.ndarray]:
+        """The state at rest at the start of the move, computed once per plant robot (the
+        plant's ``reset`` copies it)."""
         robot = self.plant.robot
-        q, v, _ = robot.state_from_point(self.trajectory.start, np.zeros(3), np.zeros(3))
-        return q, v
+        if self._start_state is None or self._start_state[0] is not robot:
+            q, v, _ = robot.state_from_point(self.trajectory.start, np.zeros(3), np.zeros(3))
+            self._start_state = (robot, q, v)
+        return self._start_state[1], self._start_state[2]
 
     def _ref_index(self, k: int) -> int:
         return min(k, self._ref["l"].shape[0] - 1)
 
     def _get_obs(self) -> np.ndarray:
-        """The observation of the current step and readings."""
-        return self.observation_at(self._k, *self._meas, self._prev_action)
+        """The observation of the current step and readings: :func:`observations` for one env
+        in scalar arithmetic (the same operations, equal to it bit for bit; the programme's
+        entries come from the step table)."""
+        k = self._k
+        row = self._steps[self._ref_index(k)]
+        l_pr, dl_pr = row.l, row.dl
+        l0, l1, l2 = self._meas[0].tolist()
+        d0, d1, d2 = self._meas[1].tolist()
+        p0, p1, p2 = self._prev_action.tolist()
+        phase = 2.0 * min(k * self.control_dt / self.tau, 1.0) - 1.0
+        live = (l_pr[0] - l0, l_pr[1] - l1, l_pr[2] - l2, dl_pr[0] - d0, dl_pr[1] - d1,
+                dl_pr[2] - d2, phase, p0, p1, p2)
+        b = _bounded([x * s for x, s in zip(live, _INV_LIVE, strict=True)])
+        return np.array(b[:6] + row.programme + b[6:], dtype=np.float32)
 
     def observation_at(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray,
                        prev_action: np.ndarray) -> np.ndarray:
@@ -392,9 +421,10 @@ class PackagingEnv(gym.Env):
         a = np.asarray(action, dtype=float).reshape(-1)
         if a.shape != (3,):
             raise ValueError(f"action must have 3 entries, got shape {np.shape(action)}")
-        if not np.isfinite(a).all():
+        a0, a1, a2 = a.tolist()
+        if not (math.isfinite(a0) and math.isfinite(a1) and math.isfinite(a2)):
             raise NonFiniteInputError(f"action contains NaN or infinity: {a.tolist()}")
-        if np.abs(a).max() > 1.0 + _ACTION_TOL:
+        if max(abs(a0), abs(a1), abs(a2)) > 1.0 + _ACTION_TOL:
             raise ValueError(f"action {a.tolist()} is outside the action space [-1, 1]")
         return a
 
@@ -408,31 +438,48 @@ class PackagingEnv(gym.Env):
         are clipped to +-u_max.
         """
         a = self._check_action(action)
-        servo = self.servo_targets(k)
+        if self.action_mode == "residual" and self._batch_controller() is not None:
+            l_meas = kin.as_finite_vector(l_meas, "l_meas", 3)
+            dl_meas = kin.as_finite_vector(dl_meas, "dl_meas", 3)
+        return self._command(a, k, l_meas, dl_meas)
+
+    def _command(self, a: np.ndarray, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`command` of a checked action on readings known to be finite (the step's own),
+        in scalar arithmetic: u = u_max a, or base + residual_scale a, clipped to +-u_max."""
+        a0, a1, a2 = a.tolist()
+        u_max = self.u_max
         if self.action_mode == "voltage":
-            u = self.u_max * a
+            u = (u_max * a0, u_max * a1, u_max * a2)
+            servo = self.servo_targets(k)
         else:
             base, servo = self._base_command(k, l_meas, dl_meas)
-            u = base + self.residual_scale * a
-        return np.clip(u, -self.u_max, self.u_max), servo
+            b0, b1, b2 = base.tolist()
+            rs = self.residual_scale
+            u = (b0 + rs * a0, b1 + rs * a1, b2 + rs * a2)
+        return np.array([_clipped(x, u_max) for x in u]), servo
 
-    def _base_command(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
-        """The compensating controller's voltages and servo targets: compiled
-        (:class:`tripod.control.compensating_batch.BatchCompensatingController`, equal to the Python one to
-        ~1e-14 V) when the plant is, else :meth:`compensating_controller`."""
+    def _batch_controller(self) -> BatchCompensatingController | None:
+        """The compiled compensating controller (created on first use), or ``None`` when the
+        env runs the Python one (the Python plant, or no compiled extension)."""
         if self._compiled_controller is None and self.plant_backend != "python" and (
                 compiled.extension() is not None):
             self._compiled_controller = BatchCompensatingController(
                 self.trajectory, control_dt=self.control_dt, hold_compensation=V0_HOLD)
-        if self._compiled_controller is not None:
-            kin.as_finite_vector(l_meas, "l_meas", 3)
-            kin.as_finite_vector(dl_meas, "dl_meas", 3)
-            u, targets, ok = self._compiled_controller(np.array([k]), l_meas[None], dl_meas[None])
+        return self._compiled_controller
+
+    def _base_command(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
+                      ) -> tuple[np.ndarray, np.ndarray]:
+        """The compensating controller's voltages and servo targets on finite readings: compiled
+        (:class:`tripod.control.compensating_batch.BatchCompensatingController`, equal to the Python one to
+        ~1e-14 V) when the plant is, else :meth:`compensating_controller`."""
+        ctrl = self._batch_controller()
+        if ctrl is not None:
+            u, targets, ok = ctrl(k, l_meas, dl_meas)   # an integer k: the one-plant path
             if not ok[0]:
                 raise WorkspaceError(f"the readings l = {np.asarray(l_meas).tolist()} m have no "
                                      "regular pose of the tripod")
-            return u[0], targets[0]
+            return u[0], targets
         cmd = self.compensating_controller()(k * self.control_dt, l_meas, dl_meas)
         return np.asarray(cmd.voltages, float)[:3], np.asarray(cmd.servo_targets, float)
 
@@ -471,7 +518,7 @@ class PackagingEnv(gym.Env):
             the episode (a controller or plant error, a plant event) or ``None``.
         """
         try:
-            u, servo = self.command(a, self._k, *self._meas)
+            u, servo = self._command(a, self._k, *self._meas)
         except _STEP_ERRORS as exc:
             return np.zeros(3), f"controller: {type(exc).__name__}: {exc}"
         try:
@@ -490,14 +537,14 @@ class PackagingEnv(gym.Env):
             The position error of E, m (``inf`` when the episode ended before it was measured),
             and the termination reason (``None``: the episode goes on).
         """
-        q, v = self.plant.q, self.plant.v
-        if reason is None and not (np.isfinite(q).all() and np.isfinite(v).all()):
+        plant = self.plant
+        if reason is None and not _all_finite(plant.q, plant.v):
             reason = "non-finite state"
         if reason is not None:
             return math.inf, reason
-        self._meas = tuple(np.asarray(m, float) for m in self.plant.measure())
-        i = self._ref_index(self._k)
-        err = float(np.linalg.norm(self.plant.point_E() - self._ref["E"][i]))
+        self._meas = plant.measure()
+        d = plant.point_E() - self._steps[min(self._k, self._n_steps)].E
+        err = math.sqrt(d.dot(d))   # np.linalg.norm(d): the same dot product and square root
         if not math.isfinite(err):
             reason = "non-finite state"
         elif err > self.max_tracking_error:
@@ -514,12 +561,30 @@ class PackagingEnv(gym.Env):
             err: The position error of E after the step, m.
             terminated: Whether the step ends the episode.
         """
-        terms = reward_terms(self, a[None], self._prev_action[None], u[None], np.array([err]),
-                             np.array([terminated]), np.array([self._k]))
-        track, effort, smooth, term = (float(x[0]) for x in terms)
+        track, effort, smooth, term = self._reward_terms(a, u, err, terminated)
         reward = track + effort + smooth + term
         return float(reward), {"reward_tracking": track, "reward_effort": effort,
                                "reward_smoothness": smooth, "reward_termination": term}
+
+    def _reward_terms(self, a: np.ndarray, u: np.ndarray, err: float, terminated: bool
+                      ) -> tuple[float, float, float, float]:
+        """:func:`reward_terms` of this env's step in scalar arithmetic (the same operations in
+        the same order, equal to it bit for bit): tracking, effort, smoothness, termination."""
+        a0, a1, a2 = a.tolist()
+        p0, p1, p2 = self._prev_action.tolist()
+        u_max = self.u_max
+        u0, u1, u2 = u.tolist()
+        x0, x1, x2 = u0 / u_max, u1 / u_max, u2 / u_max
+        d0, d1, d2 = a0 - p0, a1 - p1, a2 - p2
+        track = -self.tracking_weight * (min(err, self.max_tracking_error) / 0.01)
+        effort = -self.effort_weight * ((x0 * x0 + x1 * x1 + x2 * x2) / 3)
+        smooth = -self.smoothness_weight * ((d0 * d0 + d1 * d1 + d2 * d2) / 3)
+        term = 0.0
+        if terminated:
+            steps_left = max(0, self._n_steps - self._k)
+            term = -(self.termination_penalty + self.tracking_weight
+                     * (self.max_tracking_error / 0.01) * steps_left)
+        return track, effort, smooth, term
 
     # --- rendering ----------------------------------------------------------------------------
     def render(self):
@@ -556,11 +621,56 @@ def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[s
             "servo": servo}
 
 
+@dataclass(frozen=True)
+class _StepRow:
+    """What one control step of the programme gives the single env's observation and error,
+    as floats: l_pr (3) m, dl_pr (3) m/s, the observation's programme entries 6-14 (scaled and
+    bounded as :func:`observations` does them) and E_pr (3,) m."""
+
+    l: list[float]
+    dl: list[float]
+    programme: list[float]
+    E: np.ndarray
+
+
+def _step_table(ref: dict[str, np.ndarray], l_mid: float) -> list[_StepRow]:
+    """The :class:`_StepRow` of every control step of ``ref``; the programme's entries by the
+    same numpy operations as :func:`observations`."""
+    prog = np.hstack([ref["l"] - l_mid, ref["dl"], ref["ddl"]]) * _INV_SCALE[_PROGRAMME_COLUMNS]
+    np.clip(prog, -_OBS_BOUND, _OBS_BOUND, out=prog)
+    np.nan_to_num(prog, copy=False, nan=_OBS_BOUND)
+    return [_StepRow(l, dl, p, E) for l, dl, p, E in zip(
+        ref["l"].tolist(), ref["dl"].tolist(), prog.tolist(), ref["E"], strict=True)]
+
+
+def _bounded(values: list[float]) -> list[float]:
+    """The ``values`` clipped to +-_OBS_BOUND, NaN mapped to +_OBS_BOUND (np.clip, then
+    np.nan_to_num)."""
+    b = _OBS_BOUND
+    return [b if (x != x or x > b) else (-b if x < -b else x) for x in values]
+
+
+def _clipped(x: float, bound: float) -> float:
+    """``x`` clipped to +-``bound`` as np.clip does it (NaN stays NaN)."""
+    if x > bound:
+        return bound
+    return -bound if x < -bound else x
+
+
+def _all_finite(q: np.ndarray, v: np.ndarray) -> bool:
+    """Whether every entry of the float vectors ``q`` and ``v`` is finite: a finite sum says
+    so at once; otherwise each entry is looked at (the sum can overflow)."""
+    if math.isfinite(sum(q.tolist()) + sum(v.tolist())):
+        return True
+    return bool(np.isfinite(q).all() and np.isfinite(v).all())
+
+
 def observations(ref: dict[str, np.ndarray], k: np.ndarray, l_meas: np.ndarray,
                  dl_meas: np.ndarray, prev_action: np.ndarray, control_dt: float, tau: float,
                  l_mid: float) -> np.ndarray:
     """The observations (N, 19) float32 of N envs at control steps ``k`` (N,) for their readings
-    (N, 3) m and m/s and previous actions (N, 3); the table of the class docstring."""
+    (N, 3) m and m/s and previous actions (N, 3); the table of the class docstring. The single
+    env's scalar twin is :meth:`PackagingEnv._get_obs`."""
     i = np.minimum(k, ref["l"].shape[0] - 1)
     phase = 2.0 * np.minimum(k * control_dt / tau, 1.0) - 1.0
     raw = np.concatenate([ref["l"][i] - l_meas, ref["dl"][i] - dl_meas, ref["l"][i] - l_mid,
@@ -576,7 +686,8 @@ def reward_terms(cfg: PackagingEnv, a: np.ndarray, prev: np.ndarray, u: np.ndarr
                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The reward terms (tracking, effort, smoothness, termination), each (N,), of N steps with
     the weights of ``cfg``: actions (N, 3), previous actions, voltages (N, 3) V, errors of E (N,)
-    m, termination flags and control steps after the step (N,)."""
+    m, termination flags and control steps after the step (N,). The single env's scalar twin
+    is :meth:`PackagingEnv._reward_terms`."""
     track = -cfg.tracking_weight * (np.minimum(err, cfg.max_tracking_error) / 0.01)
     effort = -cfg.effort_weight * np.mean((u / cfg.u_max) ** 2, axis=1)
     smooth = -cfg.smoothness_weight * np.mean((a - prev) ** 2, axis=1)

@@ -16,6 +16,7 @@ from __future__ import annotations
 import ast
 import inspect
 import json
+import math
 import re
 import warnings
 from pathlib import Path
@@ -27,10 +28,18 @@ from gymnasium.utils.env_checker import check_env as gym_check_env
 from stable_baselines3.common.env_checker import check_env as sb3_check_env
 
 import envs
-from envs.packaging import OBSERVATION_NAMES, OBSERVATION_SCALES, V0_HOLD, PackagingEnv
+from envs.packaging import (
+    OBSERVATION_NAMES,
+    OBSERVATION_SCALES,
+    V0_HOLD,
+    PackagingEnv,
+    observations,
+    reward_terms,
+)
 from tripod.benchmarking import episodes, run_spec
 from tripod.control import CompensatingController
 from tripod.exceptions import NonFiniteInputError
+from tripod.model import kinematics as kin
 
 #: The recorded rollouts (see the module docstring).
 ROLLOUTS_PATH = Path(__file__).resolve().parent / "data" / "packaging_v0_rollouts.json"
@@ -348,3 +357,150 @@ def test_compiled_plant_rollout_matches_recording(case):
     np.testing.assert_allclose(np.array(got["obs"]), np.array(ref["obs"]), rtol=0, atol=1e-6)
     np.testing.assert_allclose(got["reward"], ref["reward"], rtol=0, atol=1e-9)
     assert [i["termination"] for i in got["info"]] == [i["termination"] for i in ref["info"]]
+
+
+# --- the single env's scalar arithmetic against the array functions (bit for bit) ------------
+# The single env computes its observation, reward terms, voltages and tracking error on floats;
+# the vector env (and v1) use the array functions of envs.packaging. These hold the two equal
+# to the last bit, on the env's own states and on arbitrary inputs (NaN, infinities, signed
+# zeros, values beyond the bounds, steps past tau).
+RANDOMISED = {"randomize_payload": True, "randomize_friction": True, "sensor_noise_std": 1e-4}
+_SPECIALS = (np.nan, np.inf, -np.inf, -0.0, 0.0, 1e300, -1e300)
+
+
+def _bits(x) -> np.ndarray:
+    """Bit patterns of float64 values (-0.0 and 0.0 differ, NaNs compare equal)."""
+    return np.asarray(x, dtype=np.float64).view(np.int64)
+
+
+def _array_command(env: PackagingEnv, a: np.ndarray, k: int, l_meas: np.ndarray,
+                   dl_meas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The voltages and servo targets of ``a`` by array arithmetic (the batch controller's
+    array call in residual mode), as the env computed them before its scalar path."""
+    if env.action_mode == "voltage":
+        return np.clip(env.u_max * a, -env.u_max, env.u_max), env.servo_targets(k)
+    if env._batch_controller() is None:
+        base, servo = env._base_command(k, l_meas, dl_meas)
+    else:
+        u, targets, _ = env._compiled_controller(np.array([k]), l_meas[None], dl_meas[None])
+        base, servo = u[0], targets[0]
+    return np.clip(base + env.residual_scale * a, -env.u_max, env.u_max), servo
+
+
+def _array_error(env: PackagingEnv) -> float:
+    """|E - E_pr| (m) after a step by array arithmetic: E from kinematics.gripper_axis."""
+    robot, q = env.plant.robot, env.plant.q
+    iM = [robot.index(n) for n in ("x_M", "y_M", "z_M")]
+    axis = kin.gripper_axis(q[robot.index("gamma")] + q[robot.index("psi")], q[robot.index("alpha")])
+    E = q[iM] + env.plant.params.l_E * axis
+    return float(np.linalg.norm(E - env._ref["E"][min(env._k, env._n_steps)]))
+
+
+@pytest.mark.parametrize("mode", ["residual", "voltage"])
+def test_single_env_step_equals_the_array_functions(mode):
+    """Along randomised rollouts (noise, payload, friction; voltage mode ends by the tracking
+    bound and resets): every step's voltages, tracking error, reward terms and observation equal
+    the array computation on the env's own state bit for bit."""
+    env = PackagingEnv(action_mode=mode, **RANDOMISED)
+    env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    ended = 0
+    for _ in range(400):
+        a = rng.uniform(-1.0, 1.0, 3).astype(np.float32)
+        a64 = a.astype(float)
+        k, meas, prev = env._k, env._meas, env._prev_action
+        u, servo = _array_command(env, a64, k, *meas)
+        obs, reward, term, _, info = env.step(a)
+        np.testing.assert_array_equal(_bits(info["voltages"]), _bits(u))
+        np.testing.assert_array_equal(_bits(env.plant.servo_targets), _bits(servo))
+        err = _array_error(env) if info["termination"] is None or term and (
+            info["termination"].startswith("tracking")) else math.inf
+        assert _bits(info["tracking_error"]) == _bits(err)
+        terms = [float(x[0]) for x in reward_terms(env, a64[None], prev[None], u[None],
+                                                   np.array([err]), np.array([term]),
+                                                   np.array([env._k]))]
+        got = [info[f"reward_{n}"] for n in ("tracking", "effort", "smoothness", "termination")]
+        np.testing.assert_array_equal(_bits(got), _bits(terms))
+        assert _bits(reward) == _bits(terms[0] + terms[1] + terms[2] + terms[3])
+        expected = env.observation_at(env._k, *env._meas, env._prev_action)
+        np.testing.assert_array_equal(obs.view(np.int32), expected.view(np.int32))
+        if term or env._k >= 320:
+            ended += 1
+            env.reset()
+    assert ended >= (1 if mode == "residual" else 4)
+
+
+@pytest.mark.parametrize("mode", ["residual", "voltage"])
+def test_scalar_observation_equals_observations_for_any_reading(mode):
+    """The single env's observation equals :func:`envs.packaging.observations` for readings
+    and previous actions with NaN, infinities, signed zeros and huge values, at every step
+    including those past tau."""
+    env = PackagingEnv(action_mode=mode)
+    env.reset(seed=0)
+    rng = np.random.default_rng(8)
+    for trial in range(600):
+        k = int(rng.integers(0, env._n_steps + 8))
+        l = env._ref["l"][min(k, env._n_steps)] + rng.normal(0.0, 0.03, 3)
+        dl = rng.normal(0.0, 0.3, 3)
+        prev = rng.uniform(-1.0, 1.0, 3)
+        if trial % 3 == 0:
+            for x in (l, dl, prev):
+                x[rng.integers(0, 3)] = _SPECIALS[rng.integers(0, len(_SPECIALS))]
+        env._k, env._meas, env._prev_action = k, (l, dl), prev
+        expected = observations(env._ref, np.array([k]), l[None], dl[None], prev[None],
+                                env.control_dt, env.tau, env._l_mid)[0]
+        got = env._get_obs()
+        assert got.dtype == np.float32 and got.shape == (19,)
+        np.testing.assert_array_equal(got.view(np.int32), expected.view(np.int32))
+
+
+def test_scalar_reward_terms_equal_reward_terms_for_any_input():
+    """The single env's reward terms equal :func:`envs.packaging.reward_terms` (non-default
+    weights) for saturated and signed-zero voltages, errors beyond the bound, infinite or NaN,
+    terminated or not, at every step including those past tau."""
+    env = PackagingEnv(tracking_weight=1.7, effort_weight=0.35, smoothness_weight=0.21,
+                       termination_penalty=42.5, max_tracking_error=0.031)
+    env.reset(seed=0)
+    rng = np.random.default_rng(9)
+    errors = (0.0, 0.031, 0.0310000001, math.inf, math.nan, 1e-12)
+    for trial in range(3000):
+        a = rng.uniform(-1.0, 1.0, 3)
+        prev = rng.uniform(-1.0, 1.0, 3)
+        u = np.clip(rng.uniform(-30.0, 30.0, 3), -env.u_max, env.u_max)
+        if trial % 5 == 0:
+            a[rng.integers(0, 3)], u[rng.integers(0, 3)] = -0.0, -0.0
+        err = errors[trial % len(errors)] if trial % 2 else float(rng.uniform(0.0, 0.05))
+        term = bool(trial % 3 == 0)
+        env._k, env._prev_action = int(rng.integers(0, env._n_steps + 10)), prev
+        got = env._reward_terms(a, u, err, term)
+        expected = [float(x[0]) for x in reward_terms(env, a[None], prev[None], u[None],
+                                                      np.array([err]), np.array([term]),
+                                                      np.array([env._k]))]
+        np.testing.assert_array_equal(_bits(got), _bits(expected))
+
+
+@pytest.mark.parametrize("mode", ["residual", "voltage"])
+@pytest.mark.parametrize("backend", ["auto", "python"])
+def test_scalar_command_equals_the_array_command(mode, backend):
+    """``command`` (scalar clipping; the batch controller's one-plant call in residual mode)
+    equals the array formula with the array call, for actions at and inside the bounds and
+    readings around the programme, at every step including past tau."""
+    env = PackagingEnv(action_mode=mode, residual_scale=7.0, plant_backend=backend)
+    env.reset(seed=1)
+    rng = np.random.default_rng(10)
+    for trial in range(60 if backend == "python" else 400):
+        a = rng.choice([-1.0, -0.0, 0.0, 1.0, 0.3]) * np.ones(3) if trial % 4 == 0 else \
+            rng.uniform(-1.0, 1.0, 3)
+        k = int(rng.integers(0, env._n_steps + 5))
+        l = env._ref["l"][min(k, env._n_steps)] + rng.normal(0.0, 0.01, 3)
+        dl = rng.normal(0.0, 0.1, 3)
+        if backend == "python" and mode == "residual":
+            env.compensating_controller().reset(env.trajectory)   # the Python one keeps state
+        u, servo = env.command(a, k, l, dl)
+        if backend == "python" and mode == "residual":
+            env.compensating_controller().reset(env.trajectory)
+        u_ref, servo_ref = _array_command(env, a, k, l, dl)
+        np.testing.assert_array_equal(_bits(u), _bits(u_ref))
+        np.testing.assert_array_equal(_bits(servo), _bits(servo_ref))
+    with pytest.raises(NonFiniteInputError, match="action"):
+        env.command(np.array([0.0, np.nan, 0.0]), 0, l, dl)

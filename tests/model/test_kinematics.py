@@ -354,3 +354,36 @@ def test_leg_state_of_n_points_checks_them():
         kin.leg_state(P, p, dp[:4], ddp)
     with pytest.raises(NonFiniteInputError, match="ddp"):
         kin.leg_state(P, p, dp, np.full((5, 3), np.inf), check=False)
+
+
+def _bits(x) -> np.ndarray:
+    """The bit patterns of float64 values (so that -0.0 and 0.0, or two NaNs, are told apart)."""
+    return np.asarray(x, dtype=np.float64).view(np.int64)
+
+
+def test_gripper_axis_scalar_equals_gripper_axis_bitwise():
+    """The scalar axis (Plant.point_E's) is the vectorised one of the same pose bit for bit,
+    over the servo range and beyond, at signed zeros and at the quarter turns."""
+    rng = np.random.default_rng(5)
+    theta = np.concatenate([rng.uniform(-4.0, 4.0, 3000), [0.0, -0.0, np.pi / 2, -np.pi, 1e-300]])
+    alpha = np.concatenate([rng.uniform(-2.0, 2.0, 3000), [-0.0, 0.0, np.pi / 2, 1e-300, -np.pi]])
+    for t, a in zip(theta, alpha, strict=True):
+        t, a = np.float64(t), np.float64(a)   # as Plant.point_E passes them: entries of q
+        np.testing.assert_array_equal(_bits(kin.gripper_axis_scalar(t, a)),
+                                      _bits(kin.gripper_axis(t, a)))
+
+
+@pytest.mark.parametrize("size", [3, 16, 100])
+def test_as_finite_vector_refuses_nan_and_inf_at_every_size(size):
+    """Short vectors (summed in Python) and long ones (summed by numpy) are refused with a NaN
+    or an infinity anywhere, and accepted with huge finite entries whose sum overflows."""
+    for bad in (np.nan, np.inf, -np.inf):
+        for j in (0, size - 1):
+            x = np.zeros(size)
+            x[j] = bad
+            with pytest.raises(NonFiniteInputError, match="x contains NaN or infinity"):
+                kin.as_finite_vector(x, "x", size)
+    huge = np.full(size, 1.7e308)
+    with np.errstate(over="ignore"):   # numpy's sum of a long vector overflows (accepted)
+        assert kin.as_finite_vector(huge, "x", size) is huge
+        assert kin.as_finite_vector(list(huge), "x", size).tolist() == huge.tolist()

@@ -22,6 +22,8 @@ from tripod.exceptions import (
     ParameterError,
     PlantStoppedError,
 )
+from tripod.model import compiled
+from tripod.model import kinematics as kin
 from tripod.parameters import Parameters
 from tripod.sim import DEFAULT_BAUMGARTE, RATE_NOISE_WINDOW, Plant, plant_parameters, run_episode
 
@@ -78,6 +80,64 @@ def test_closed_form_point_E_matches_model(variant):
         q, v = _random_state(robot, rng)
         pl.reset(q, v)
         np.testing.assert_allclose(pl.point_E(), robot.point_E(q), rtol=0, atol=1e-13)
+
+
+@pytest.mark.parametrize("backend", ["compiled", "python"])
+def test_point_E_is_the_vectorised_formula_bit_for_bit(backend):
+    """Plant.point_E (scalar arithmetic) equals M + l_E gripper_axis(gamma + psi, alpha) as
+    numpy arrays compute it (the env's tracking error depends on the last bit)."""
+    if backend == "compiled" and compiled.extension() is None:
+        pytest.skip(f"compiled plant not built: {compiled.unavailable_reason()}")
+    robot = tripod.Tripod("full")
+    pl = Plant(robot, backend=backend)
+    iM = [robot.index(n) for n in ("x_M", "y_M", "z_M")]
+    ig, ipsi, ial = (robot.index(n) for n in ("gamma", "psi", "alpha"))
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        q, v = _random_state(robot, rng)
+        pl.reset(q, v)
+        q = pl.q
+        expected = q[iM] + pl.params.l_E * kin.gripper_axis(q[ig] + q[ipsi], q[ial])
+        np.testing.assert_array_equal(pl.point_E().view(np.int64), expected.view(np.int64))
+
+
+def test_servo_targets_are_checked_against_the_range_entry_by_entry(plant):
+    """Targets at the range's edge are accepted; beyond it the first joint out of range is
+    named with its margin, whichever entries are out."""
+    q0 = plant.robot.inverse_kinematics(P0)
+    half = plant.servo.half_range
+    for targets, name, margin in (([-1.2 * half, 0.0, 2.0 * half], "psi", 0.2 * half),
+                                  ([0.0, 0.0, -1.1 * half], "beta", 0.1 * half)):
+        plant.reset(q0, np.zeros(plant.robot.model.nv))
+        with pytest.raises(JointLimitError, match=f"servo target {name}") as err:
+            plant.step(np.zeros(3), targets)
+        assert err.value.margin == pytest.approx(margin, rel=1e-12)
+        assert plant.steps == 0
+    plant.reset(q0, np.zeros(plant.robot.model.nv))
+    assert plant.step(np.zeros(3), [half, -half, half]) is None
+
+
+@pytest.mark.skipif(compiled.extension() is None, reason="compiled plant not built")
+def test_set_condition_keeps_the_row_of_an_unchanged_condition():
+    """Setting the condition of the last call again keeps the row (and parameters) it gave;
+    another condition replaces them, and coming back gives the first row bit for bit."""
+    pl = Plant(backend="compiled")
+    rows = lambda: {f: getattr(pl._batch.rows, f).copy() for f in ("p_tree", "p_plant")}  # noqa: E731
+    pl.set_condition(payload_mass=3.5, friction_scale=0.7)
+    first, params = rows(), pl.params
+    pl.set_condition(payload_mass=3.5, friction_scale=0.7, sensor_noise_std=1e-4)
+    assert pl.params is params and pl.sensor_noise_std == 1e-4
+    pl.set_condition(payload_mass=1.0)
+    assert pl.params.m_w == 1.0 and pl.params.xi == Parameters().xi
+    assert not np.array_equal(rows()["p_tree"], first["p_tree"])
+    pl.set_condition(payload_mass=3.5, friction_scale=0.7)
+    assert pl.params == params
+    for f, val in rows().items():
+        np.testing.assert_array_equal(val, first[f])
+    with pytest.raises(ParameterError):
+        pl.set_condition(payload_mass=-1.0)
+    with pytest.raises(ParameterError):   # a refused condition is not remembered
+        pl.set_condition(payload_mass=-1.0)
 
 
 @pytest.mark.parametrize("stabilisation", ["baumgarte", "none"])

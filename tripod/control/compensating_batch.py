@@ -103,7 +103,13 @@ class BatchCompensatingController:
             ddl_offset: An acceleration (N, 3) m/s^2 added to the commanded (20) (the
                 ``_acceleration_offset`` of the Python controllers: integral action, a
                 disturbance estimate); ``None``: none.
+
+        An integer ``k`` (one plant, readings (3,)) without an offset takes a fast path with
+        the same results as the batch path for that ``k``: voltages (1, 3), targets (3,), mask
+        (1,).
         """
+        if ddl_offset is None and isinstance(k, (int, np.integer)):
+            return self._one(int(k), l_meas, dl_meas)
         k = np.clip(np.asarray(k, dtype=np.intp), 0, self.n_steps)
         l = np.ascontiguousarray(l_meas, dtype=float)
         dl = np.ascontiguousarray(dl_meas, dtype=float)
@@ -117,3 +123,17 @@ class BatchCompensatingController:
         self._ext.compensating_batch(n, l, dl, self._grid[k], mid, self._p_ctrl,
                                      r.p_tree, r.p_loops, r.xi, u, ok, self.threads)
         return u, self.targets[k], ok.astype(bool)
+
+    def _one(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`__call__` for one plant at control step ``k``: the rows of the tables are
+        passed as views (no fancy indexing), the same compiled call."""
+        k = min(max(k, 0), self.n_steps)
+        l = np.ascontiguousarray(l_meas, dtype=float)
+        dl = np.ascontiguousarray(dl_meas, dtype=float)
+        u = np.empty((1, 3))
+        ok = np.empty(1, dtype=np.int32)
+        r = self._row
+        self._ext.compensating_batch(1, l, dl, self._grid[k], self._mid[k], self._p_ctrl,
+                                     r.p_tree, r.p_loops, r.xi, u, ok, self.threads)
+        return u, self.targets[k].copy(), ok.astype(bool)

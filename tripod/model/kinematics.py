@@ -54,6 +54,7 @@ __all__ = [
     "constructive_angle",
     "gripper_rotation",
     "gripper_axis",
+    "gripper_axis_scalar",
     "SINGULARITY_THRESHOLD",
     "NEAR_SINGULARITY_THRESHOLD",
 ]
@@ -62,6 +63,8 @@ __all__ = [
 SINGULARITY_THRESHOLD = 1e-6
 #: Below this inverse condition number a pose is reported as near-singular (a warning).
 NEAR_SINGULARITY_THRESHOLD = 1e-2
+# Vectors up to this size are checked for NaN/inf with a Python sum (as_finite_vector).
+_SHORT = 32
 
 
 def as_finite_vector(x, name: str, size: int | None = None) -> np.ndarray:
@@ -78,8 +81,10 @@ def as_finite_vector(x, name: str, size: int | None = None) -> np.ndarray:
         else:
             raise ValueError(f"{name} must be a vector of {size} numbers, got shape {a.shape}")
     # Fast path: a finite sum implies finite entries; otherwise look at each entry (a sum can
-    # also overflow on huge finite entries, which are accepted).
-    if not math.isfinite(a.sum()) and not np.isfinite(a).all():
+    # also overflow on huge finite entries, which are accepted). A short vector is summed in
+    # Python: numpy's reduction costs more than the sum for a few entries.
+    total = sum(a.tolist()) if a.shape[0] <= _SHORT else a.sum()
+    if not math.isfinite(total) and not np.isfinite(a).all():
         raise NonFiniteInputError(f"{name} contains NaN or infinity: {a.tolist()}")
     return a
 
@@ -486,6 +491,16 @@ def gripper_axis(theta, alpha) -> np.ndarray:
     """
     ca = np.cos(alpha)
     return np.stack([np.sin(theta) * ca, -np.sin(alpha), np.cos(theta) * ca], axis=-1)
+
+
+def gripper_axis_scalar(theta: float, alpha: float) -> tuple[float, float, float]:
+    """:func:`gripper_axis` of one pose as three floats, equal to it bit for bit (the same
+    numpy sine and cosine, the same products), without the array around it.
+
+    ``theta`` = gamma + psi and ``alpha``, rad.
+    """
+    ca = np.cos(alpha)
+    return float(np.sin(theta) * ca), float(-np.sin(alpha)), float(np.cos(theta) * ca)
 
 
 def _rx(a: float) -> np.ndarray:

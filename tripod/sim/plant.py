@@ -125,6 +125,7 @@ class Plant:
         nominal = robot if robot is not None else Tripod("full")
         self._nominal = nominal
         self._factory: PlantRowFactory | None = None
+        self._condition: tuple[str, str] | None = None   # the last set_condition's, see there
         params = plant_parameters(nominal.params, payload_mass=payload_mass,
                                   friction_scale=friction_scale)
         self.robot = nominal if params is nominal.params else Tripod(nominal.variant, params=params)
@@ -212,13 +213,18 @@ class Plant:
         if self._batch is None:
             raise ParameterError("set_condition needs the compiled backend; with the Python "
                                  "plant build a new Plant(payload_mass=..., friction_scale=...)")
-        if self._factory is None:
-            self._factory = PlantRowFactory(self._nominal.params, self.servo, self.baumgarte,
-                                            CONSTRAINT_EVENT_TOLERANCE)
-        self.params = plant_parameters(self._nominal.params, payload_mass=payload_mass,
-                                       friction_scale=friction_scale)
-        mass = self._nominal.params.m_w if payload_mass is None else payload_mass
-        self._batch.set_rows(0, self._factory.rows([mass], [friction_scale]))
+        # The row of a condition is a pure function of it: the same condition as the last call
+        # (same values, signs of zero and types) keeps the row and the parameters it gave.
+        condition = (repr(payload_mass), repr(friction_scale))
+        if condition != self._condition:
+            if self._factory is None:
+                self._factory = PlantRowFactory(self._nominal.params, self.servo, self.baumgarte,
+                                                CONSTRAINT_EVENT_TOLERANCE)
+            self.params = plant_parameters(self._nominal.params, payload_mass=payload_mass,
+                                           friction_scale=friction_scale)
+            mass = self._nominal.params.m_w if payload_mass is None else payload_mass
+            self._batch.set_rows(0, self._factory.rows([mass], [friction_scale]))
+            self._condition = condition
         if sensor_noise_std is not None:
             val = float(sensor_noise_std)
             if not (math.isfinite(val) and val >= 0.0):
@@ -268,7 +274,7 @@ class Plant:
 
     def measure(self) -> tuple[np.ndarray, np.ndarray]:
         """Potentiometer readings (l, dl/dt), m and m/s, with the configured seeded noise."""
-        l, dl = self.q[self._rod].copy(), self.v[self._rod].copy()
+        l, dl = self.q[self._rod], self.v[self._rod]   # index arrays: copies
         if self.sensor_noise_std > 0.0:
             l += self.rng.normal(0.0, self.sensor_noise_std, 3)
         if self.rate_noise_std > 0.0:
@@ -278,11 +284,12 @@ class Plant:
     def point_E(self) -> np.ndarray:
         """True position of E (3,), m (closed form, equal to ``robot.point_E(q)``)."""
         q = self.q
-        pM = q[self._iM]
         if not self.has_servos:
-            return pM + np.array([0.0, 0.0, self.params.l_E])
-        psi, alpha = q[self._sv[0]], q[self._sv[1]]
-        return pM + self.params.l_E * kin.gripper_axis(q[self._igamma] + psi, alpha)
+            return q[self._iM] + np.array([0.0, 0.0, self.params.l_E])
+        x, y, z = q[self._iM].tolist()
+        ax, ay, az = kin.gripper_axis_scalar(q[self._igamma] + q[self._sv[0]], q[self._sv[1]])
+        l_E = self.params.l_E
+        return np.array([x + l_E * ax, y + l_E * ay, z + l_E * az])
 
     def point_M(self) -> np.ndarray:
         """True position of M (3,), m."""
@@ -370,15 +377,11 @@ class Plant:
         u = kin.as_finite_vector(voltages, "voltages", 3)
         if servo_targets is not None and self.has_servos:
             tg = kin.as_finite_vector(servo_targets, "servo_targets", 3)
-            over = np.abs(tg) > self.servo.half_range
-            if np.any(over):
-                j = int(np.argmax(over))
-                raise JointLimitError(
-                    f"servo target {ev.SERVO_NAMES[j]} = {math.degrees(tg[j]):.3f} deg "
-                    f"is outside the servo range +-{math.degrees(self.servo.half_range):.1f} deg",
-                    leg=None, margin=float(abs(tg[j]) - self.servo.half_range))
+            self._check_servo_targets(tg)
             self.servo_targets = tg.copy()
-        self.saturated = np.abs(u) > self.params.u_max
+        u0, u1, u2 = u.tolist()
+        u_max = self.params.u_max
+        self.saturated = np.array([abs(u0) > u_max, abs(u1) > u_max, abs(u2) > u_max])
         self.voltages = u.copy()
         if self._batch is not None:
             return self._step_compiled(u, int(n_substeps))
@@ -387,6 +390,17 @@ class Plant:
             if event is not None:
                 return event
         return None
+
+    def _check_servo_targets(self, tg: np.ndarray) -> None:
+        """Refuse finite servo targets (3,) rad outside the servo range (JointLimitError)."""
+        half = self.servo.half_range
+        t0, t1, t2 = tg.tolist()
+        if abs(t0) > half or abs(t1) > half or abs(t2) > half:
+            j = int(np.argmax(np.abs(tg) > half))
+            raise JointLimitError(
+                f"servo target {ev.SERVO_NAMES[j]} = {math.degrees(tg[j]):.3f} deg "
+                f"is outside the servo range +-{math.degrees(half):.1f} deg",
+                leg=None, margin=float(abs(tg[j]) - half))
 
     def _step_compiled(self, u: np.ndarray, n_substeps: int) -> PlantEvent | None:
         b = self._batch
