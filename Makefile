@@ -8,9 +8,11 @@
 #   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
 #   make tune          the classical gains on the training episodes (about 8 CPU-minutes)
 #   make tracking      the full tracking benchmark of docs/tracking.md (about 40 CPU-minutes)
-#   make train         the trainings of docs/rl.md: three Ray Tune sweeps, 25 runs (about 5
-#                      CPU-hours; runs/sweeps/)
-#   make compare       the comparison of docs/rl.md from those runs (about 30 CPU-minutes)
+#   make train         the trainings of docs/rl.md's comparison: SAC and PPO, 5 seeds each
+#                      (Ray Tune sweeps v1_sac and v1_onpolicy, about 3 CPU-hours; runs/sweeps/)
+#   make train-more    the further sweeps of docs/rl.md (TQC, SAC on the paper's law; about 6
+#                      CPU-hours more)
+#   make compare       the comparison of docs/rl.md from the runs of `make train`
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
 #   make distclean     clean, and remove .venv
 
@@ -23,7 +25,7 @@ STAMP := $(VENV)/.installed
 TORCH_PIN ?= torch==2.13.0
 FIGURES_DIR ?= docs/figures
 
-.PHONY: tune tracking train compare
+.PHONY: tune tracking train train-more compare
 .PHONY: all demo demo-forces demo-time-optimal demo-figures demo-control test lint pytest bench clean distclean \
 	venv params-md
 
@@ -86,22 +88,26 @@ tracking: $(STAMP)
 	$(BIN)/python benchmarks/tracking.py --json docs/data/tracking_full.json \
 		--extras-json docs/data/tracking_extras.json
 
-SWEEPS := v1_offpolicy v1_onpolicy v1_paper_base
+SWEEPS := v1_sac v1_onpolicy
+MORE_SWEEPS := v1_offpolicy v1_paper_base
 train: $(STAMP)
 	for s in $(SWEEPS); do \
 		$(BIN)/python -m agents.sweep --config agents/sweeps/$$s.yml --max-concurrent 2 \
 			--cpus-per-trial 1 || exit 1; \
 	done
 
+train-more: $(STAMP)
+	for s in $(MORE_SWEEPS); do \
+		$(BIN)/python -m agents.sweep --config agents/sweeps/$$s.yml --max-concurrent 2 \
+			--cpus-per-trial 1 || exit 1; \
+	done
+
 RUNS := runs/sweeps
+SAC_RUNS ?= $(RUNS)/v1_sac/runs/sac_seed*
+PPO_RUNS ?= $(RUNS)/v1_onpolicy/runs/ppo_seed*
 compare: $(STAMP)
-	$(BIN)/python -m agents.compare \
-		--group sac $(RUNS)/v1_offpolicy/runs/sac_seed* \
-		--group tqc $(RUNS)/v1_offpolicy/runs/tqc_seed* \
-		--group ppo $(RUNS)/v1_onpolicy/runs/ppo_seed* \
-		--group sac-on-paper $(RUNS)/v1_paper_base/runs/sac_seed* \
+	$(BIN)/python -m agents.compare --group sac $(SAC_RUNS) --group ppo $(PPO_RUNS) \
 		--episodes 20 --json docs/data/rl_comparison.json --markdown docs/data/rl_comparison.md \
 		--profile docs/figures/rl_profile_combined.png
-	$(BIN)/python -m agents.curves $(RUNS)/v1_offpolicy/runs $(RUNS)/v1_onpolicy/runs \
-		$(RUNS)/v1_paper_base/runs --group-by env_kwargs.base --out docs/figures/rl_curves.png \
+	$(BIN)/python -m agents.curves $(SAC_RUNS) $(PPO_RUNS) --out docs/figures/rl_curves.png \
 		--json docs/data/rl_curves.json
