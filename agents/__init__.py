@@ -9,6 +9,10 @@
   on the test episodes.
 * :mod:`agents.curves` -- ``python -m agents.curves RUN ... --out PNG``: learning curves with
   bootstrap intervals over seeds.
+* :mod:`agents.compare` -- ``python -m agents.compare --group NAME RUN ...``: the protocol's
+  comparison of learned groups (seeds) with the tuned classical controllers.
+* :mod:`agents.ship` -- ``python -m agents.ship --name NAME RUN ...``: the best seed by its
+  validation record as a shipped policy with its reference rows.
 * :mod:`agents.policies` -- controllers and learned policies behind one interface, one scorer.
 * :mod:`agents.runs`, :mod:`agents.callbacks` -- run-folder helpers; the validation evaluation.
 
