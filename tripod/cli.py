@@ -12,6 +12,9 @@ Subcommands::
                    [--window SECONDS] [--lift METRES]
                    [--report {motions,convergence,closed-loop}] [--margins M ...]
                    [--grids N ...] [--controllers NAME ...]
+    tripod export-mjcf --out FILE [--payload-mass KG] [--friction-scale X]
+                   [--solref TIMECONST DAMPRATIO] [--solimp DMIN DMAX WIDTH]
+                   [--timestep SECONDS] [--integrator NAME] [--servos {position,motor}]
 
 ``tripod forces`` samples the packaging move of ``docs/conventions.md`` section 4 (the paper's
 example: a parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
@@ -42,9 +45,19 @@ of the move (s, s', l, dl/dt, F, u); ``--json`` prints one JSON object in SI uni
 plant by ``--controllers`` at ``--margins``, 1 ms control, and the largest margin at which the
 nominal RMS error of E stays under 0.05 mm).
 
+``tripod export-mjcf`` writes the full mechanism as MuJoCo's MJCF (:func:`tripod.model.mjcf.
+mjcf_text`, ``docs/mujoco.md``): the polar node tree with the same inertias and joint ranges as
+the Pinocchio model, the three leg-to-node closures as ``connect`` equalities, the rods' LA36
+characteristic F = r u - s dl/dt as ``general`` actuators with an affine bias (``ctrlrange``
++-u_max), the rod friction as joint damping and the servos as position actuators (their loop's
+linear range) or plain motors. ``--payload-mass`` and ``--friction-scale`` give the plant's true
+parameters as the benchmark's conditions do (:func:`tripod.sim.plant_parameters`; the servos stay
+tuned to the nominal robot, as in the plant). It prints the path written.
+
 Exit codes: 0 success (warnings included), 1 a model error (for example a point outside the
 workspace, or a missing optional module), 2 bad arguments (for ``optimize-time`` also a margin
-outside (0, 1] or NaN, refused by the library with a named error).
+outside (0, 1] or NaN, for ``export-mjcf`` a payload, friction scale, solref, solimp or timestep
+outside its range, refused by the library with a named error).
 
 Also runnable as ``python -m tripod`` or ``python -m tripod.cli``.
 """
@@ -67,9 +80,13 @@ import numpy as np
 
 from tripod.benchmarking import CONTROLLERS, episodes, make_controller, markdown_table, motions, run_spec
 from tripod.exceptions import ActuatorLimitWarning, NonFiniteInputError, ParameterError, TripodError
+from tripod.model.mjcf import INTEGRATORS as MJCF_INTEGRATORS
+from tripod.model.mjcf import SERVO_MODES, mjcf_text
 from tripod.model.robot import Tripod
+from tripod.model.servo import ServoModel
 from tripod.paper.routes import ROUTES, forces_along_move
 from tripod.parameters import PARAMETER_INFO, Parameters
+from tripod.sim import plant_parameters
 from tripod.trajectories import (
     PackagingParabola,
     Trajectory,
@@ -86,7 +103,7 @@ from tripod.viz.figures import make_figures, make_time_optimal_figures
 
 __all__ = ["main", "build_parser", "compute_forces", "limit_violations", "parameter_table",
            "compute_time_optimal", "motion_rows", "convergence_rows", "closed_loop_rows",
-           "largest_margin", "RMS_REQUIREMENT_MM"]
+           "largest_margin", "RMS_REQUIREMENT_MM", "export_mjcf_text"]
 
 MODELS = ("full", "reduced")
 #: Largest accepted ``--samples`` (a guard against typos such as 1e9).
@@ -708,6 +725,46 @@ def _cmd_control(args: argparse.Namespace) -> int:
 
 
 # --------------------------------------------------------------------------------------------
+# MJCF export
+# --------------------------------------------------------------------------------------------
+def export_mjcf_text(payload_mass: float | None = None, friction_scale: float = 1.0, *,
+                     solref=None, solimp=None, timestep: float = 1e-3,
+                     integrator: str = "RK4", servos: str = "position") -> str:
+    """The MJCF written by ``tripod export-mjcf``: the nominal full tripod with the plant's true
+    payload and rod friction (:func:`tripod.sim.plant_parameters`), the servos tuned to the
+    nominal robot (as :class:`tripod.sim.Plant` does).
+
+    Raises:
+        ParameterError: a payload, friction scale, solref, solimp, timestep, integrator or
+            servo mode outside its range (named).
+    """
+    nominal = Tripod("full")
+    params = plant_parameters(nominal.params, payload_mass=payload_mass,
+                              friction_scale=friction_scale)
+    return mjcf_text(params, timestep=timestep, integrator=integrator, solref=solref,
+                     solimp=solimp, servos=servos, servo=ServoModel.for_robot(nominal))
+
+
+def _cmd_export_mjcf(args: argparse.Namespace) -> int:
+    try:
+        text = export_mjcf_text(args.payload_mass, args.friction_scale, solref=args.solref,
+                                solimp=args.solimp, timestep=args.timestep,
+                                integrator=args.integrator, servos=args.servos)
+    except (ParameterError, NonFiniteInputError) as exc:  # bad arguments: exit 2
+        print(f"tripod export-mjcf: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 2
+    out = Path(args.out)
+    if out.is_dir():
+        print(f"tripod export-mjcf: error: --out {str(out)!r} is a directory, expected a file "
+              "path such as tripod.xml", file=sys.stderr)
+        return 2
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    print(out)
+    return 0
+
+
+# --------------------------------------------------------------------------------------------
 # parser and entry point
 # --------------------------------------------------------------------------------------------
 def _version() -> str:
@@ -805,6 +862,34 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"--report closed-loop: a subset of {', '.join(CONTROLLERS)} "
                    "(default: %(default)s)")
     p.set_defaults(func=_cmd_optimize_time)
+
+    p = sub.add_parser(
+        "export-mjcf", help="the mechanism as MuJoCo's MJCF",
+        description="Write the full tripod as MJCF (docs/mujoco.md): the polar node tree with the "
+        "model's inertias and joint ranges, the leg-to-node closures as connect equalities, the "
+        "LA36 rods as general actuators F = r u - s dl/dt with ctrlrange +-u_max, the rod "
+        "friction as joint damping, the servos as position actuators or motors.")
+    p.add_argument("--out", required=True, metavar="FILE", help="the MJCF file to write")
+    p.add_argument("--payload-mass", type=_real_arg, default=None, metavar="KG",
+                   help="true payload m_w, kg, >= 0 (its inertia scales with it; default: the "
+                   "nominal 2 kg)")
+    p.add_argument("--friction-scale", type=_real_arg, default=1.0, metavar="X",
+                   help="factor on the rods' viscous friction xi, >= 0 (default: %(default)s)")
+    p.add_argument("--solref", type=_real_arg, nargs=2, default=None,
+                   metavar=("TIMECONST", "DAMPRATIO"),
+                   help="the closures' softness: time constant (s, >= 2 timesteps) and damping "
+                   "ratio, e.g. 0.002 1 (default: MuJoCo's 0.02 1)")
+    p.add_argument("--solimp", type=_real_arg, nargs=3, default=None,
+                   metavar=("DMIN", "DMAX", "WIDTH"),
+                   help="the closures' impedance (default: MuJoCo's)")
+    p.add_argument("--timestep", type=_real_arg, default=1e-3, metavar="SECONDS",
+                   help="MuJoCo's step, s, in (0, 0.1] (default: %(default)s)")
+    p.add_argument("--integrator", choices=MJCF_INTEGRATORS, default="RK4",
+                   help="MuJoCo's integrator (default: %(default)s, as the plant)")
+    p.add_argument("--servos", choices=SERVO_MODES, default="position",
+                   help="position: the servo loop's linear range as a position actuator, the "
+                   "control the target angle; motor: torque = control (default: %(default)s)")
+    p.set_defaults(func=_cmd_export_mjcf)
     return parser
 
 
