@@ -25,7 +25,10 @@ Engines:
 Reported per run (``--json`` writes them with the set-up: commit, command, wall-clock, MuJoCo's
 version and options): the deviation of M (the node's point) from the programme, RMS and max over
 the control samples, mm; the same for E and for the rod lengths (|l - l_ref|, the
-controller's measurement); the largest loop gap |p_rod_i - p_M| over the run, m;
+controller's measurement); the largest loop gap |p_rod_i - p_M| over the run and the gap at its end (the
+move ends at rest: a gap that only grew, a drift, would be largest there; a soft constraint's
+deflection under the load is not), m; for MuJoCo also the gap after the controller held
+the programme's end for :data:`HOLD_S` more (``hold_loop_gap_m``);
 physics steps per second (the stepping calls only, best of ``--repeats``; the controller's time
 excluded, the same for every engine); and for MuJoCo the largest servo duty |d| (the servo
 actuator is the servo loop's linear range: exact while |d| <= 1). The runs are deterministic;
@@ -47,6 +50,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
@@ -98,10 +102,11 @@ def _deviation(p: np.ndarray, p_ref: np.ndarray) -> tuple[float, float]:
     return float(1e3 * np.sqrt(np.mean(e**2))), float(1e3 * e.max())
 
 
-def _row(engine: str, controller: str, M, E, L, gap: float, sps: float, steps: int,
-         failed: str | None, duty: float | None = None) -> dict[str, Any]:
+def _row(engine: str, controller: str, M, E, L, gap: float, end_gap: float, sps: float,
+         steps: int, failed: str | None, duty: float | None = None) -> dict[str, Any]:
     return {"engine": engine, "controller": controller, "rms_M_mm": M[0], "max_M_mm": M[1],
             "rms_E_mm": E[0], "max_E_mm": E[1], "rms_l_mm": L[0], "max_loop_gap_m": gap,
+            "end_loop_gap_m": end_gap,
             "steps_per_s": round(sps, 1), "steps": steps, "failed": failed,
             "max_servo_duty": duty}
 
@@ -133,8 +138,8 @@ def plant_run(controller: str, repeats: int, backend: str = "auto") -> dict[str,
         best = max(best, len(gaps) / spent)
     engine = f"tripod plant ({'Python' if plant.backend == 'python' else plant.backend})"
     return _row(engine, controller, _deviation(log.p_M, log.p_M_ref),
-                _deviation(log.p_E, log.p_E_ref), _deviation(log.l, log.l_ref), max(gaps), best,
-                len(gaps), log.events[0].message if log.events else None)
+                _deviation(log.p_E, log.p_E_ref), _deviation(log.l, log.l_ref), max(gaps), gaps[-1],
+                best, len(gaps), log.events[0].message if log.events else None)
 
 
 def _mujoco_model(solref, workdir: Path):
@@ -154,68 +159,93 @@ def _mujoco_model(solref, workdir: Path):
     return mujoco.MjModel.from_xml_path(str(path))
 
 
-def mujoco_run(controller: str, solref, label: str, repeats: int, workdir: Path
-               ) -> dict[str, Any]:
-    """One run in MuJoCo on the exported model, mirroring :func:`run_episode`: at each control
-    time measure (the rods' qpos, qvel), command, record, then step with the command held."""
+#: After the move, the controller holds the programme's end this long (s), in MuJoCo: a gap that
+#: keeps growing at rest is a drift, one that stays is the soft closures' deflection under load.
+HOLD_S = 1.0
+
+
+def _mujoco_setup(solref, workdir: Path) -> SimpleNamespace:
+    """The exported model, its data, the programme sampled at the control times (the move, then
+    the hold), the start state and the indices the run reads."""
     m = _mujoco_model(solref, workdir)
-    d = mujoco.MjData(m)
     robot = Tripod("full")
-    params = robot.params
-    servo = ServoModel.for_robot(robot)
-    traj = PackagingParabola.from_params(params)
+    traj = PackagingParabola.from_params(robot.params)
     n = round(traj.duration / CONTROL_DT)
     times = np.arange(n + 1) * CONTROL_DT
     times[-1] = traj.duration
-    ref = reference_samples(params, traj, times)
+    ref = reference_samples(robot.params, traj, times)
     grip = None if traj.gripper_many(np.zeros(1)) is None else ref.gripper[0]
     q0, v0, _ = robot.state_from_point(ref.p[0], np.zeros(3), np.zeros(3), grip)
-    qp0, vp0 = initial_state(robot, q0, np.zeros_like(v0))
-    rq = [m.jnt_qposadr[m.joint(j).id] for j in ROD_JOINTS]
-    rv = [m.jnt_dofadr[m.joint(j).id] for j in ROD_JOINTS]
-    sq = [m.jnt_qposadr[m.joint(j).id] for j in SERVO_JOINTS]
-    sv = [m.jnt_dofadr[m.joint(j).id] for j in SERVO_JOINTS]
-    site_M, site_E = m.site("M").id, m.site("E").id
-    pairs = [(m.site(f"{lp}_pred").id, m.site(f"{lp}_succ").id) for lp in LOOPS]
-    lo, hi = m.jnt_range[[m.joint(j).id for j in ROD_JOINTS]].T
+    qpos = lambda names: [m.jnt_qposadr[m.joint(j).id] for j in names]  # noqa: E731
+    dofs = lambda names: [m.jnt_dofadr[m.joint(j).id] for j in names]  # noqa: E731
+    return SimpleNamespace(
+        m=m, d=mujoco.MjData(m), servo=ServoModel.for_robot(robot), traj=traj, n=n,
+        n_hold=round(HOLD_S / CONTROL_DT),
+        times=np.concatenate([times, traj.duration + CONTROL_DT * np.arange(1, round(
+            HOLD_S / CONTROL_DT) + 1)]), ref=ref, start=initial_state(robot, q0, np.zeros_like(v0)),
+        rq=qpos(ROD_JOINTS), rv=dofs(ROD_JOINTS), sq=qpos(SERVO_JOINTS), sv=dofs(SERVO_JOINTS),
+        M=m.site("M").id, E=m.site("E").id,
+        pairs=[(m.site(f"{lp}_pred").id, m.site(f"{lp}_succ").id) for lp in LOOPS],
+        stroke=m.jnt_range[[m.joint(j).id for j in ROD_JOINTS]].T)
+
+
+def _mujoco_episode(s: SimpleNamespace, controller: str) -> dict[str, Any]:
+    """One run (the move and the hold): the recorded arrays, the stepping time, the end."""
+    m, d = s.m, s.d
+    mujoco.mj_resetData(m, d)
+    d.qpos[:], d.qvel[:] = s.start
+    mujoco.mj_forward(m, d)
+    ctrl = make_controller(controller, control_dt=CONTROL_DT)
+    ctrl.reset(s.traj)
+    targets = d.qpos[s.sq].copy()
+    total = s.n + s.n_hold
+    rec = {key: np.full((total + 1, 3), np.nan) for key in ("M", "E", "l")}
+    rec["gap"] = np.full(total + 1, np.nan)
+    duty, spent, failed, last = 0.0, 0.0, None, total
+    for k in range(total + 1):
+        rec["M"][k], rec["E"][k], rec["l"][k] = d.site_xpos[s.M], d.site_xpos[s.E], d.qpos[s.rq]
+        rec["gap"][k] = max(float(np.linalg.norm(d.site_xpos[a] - d.site_xpos[b]))
+                            for a, b in s.pairs)
+        duty = max(duty, float(np.max(np.abs((targets - d.qpos[s.sq]) / s.servo.band
+                                             - np.asarray(s.servo.kd) * d.qvel[s.sv]))))
+        if not np.all(np.isfinite(d.qpos)) or np.any(d.qpos[s.rq] < s.stroke[0]) \
+                or np.any(d.qpos[s.rq] > s.stroke[1]):
+            failed, last = (f"a rod left its stroke or the state is not finite at t = "
+                            f"{s.times[k]:.3f} s"), k
+            break
+        cmd = ctrl(float(s.times[k]), d.qpos[s.rq].copy(), d.qvel[s.rv].copy())
+        if cmd.servo_targets is not None:
+            targets = np.asarray(cmd.servo_targets, dtype=float)
+        if k == total:
+            break
+        d.ctrl[:3] = cmd.voltages
+        d.ctrl[3:] = targets
+        t0 = time.perf_counter()
+        mujoco.mj_step(m, d)
+        spent += time.perf_counter() - t0
+        mujoco.mj_kinematics(m, d)  # the sites of the new state (outside the timing)
+    return {**rec, "spent": spent, "failed": failed, "last": last, "duty": duty}
+
+
+def mujoco_run(controller: str, solref, label: str, repeats: int, workdir: Path
+               ) -> dict[str, Any]:
+    """One run in MuJoCo on the exported model, mirroring :func:`run_episode` (at each control
+    time measure the rods' qpos and qvel, command, record, then step with the command held), then
+    :data:`HOLD_S` of the controller holding the end. The deviations and the largest gap are
+    those of the move (t = 0 .. tau), as for the plant; ``hold_loop_gap_m`` is the gap after the
+    hold."""
+    s = _mujoco_setup(solref, workdir)
     best = 0.0
     for _ in range(repeats):
-        mujoco.mj_resetData(m, d)
-        d.qpos[:], d.qvel[:] = qp0, vp0
-        mujoco.mj_forward(m, d)
-        ctrl = make_controller(controller, control_dt=CONTROL_DT)
-        ctrl.reset(traj)
-        targets = d.qpos[sq].copy()
-        pM, pE, ls = (np.full((n + 1, 3), np.nan) for _ in range(3))
-        gap, duty, spent, failed, last = 0.0, 0.0, 0.0, None, n
-        for k in range(n + 1):
-            pM[k], pE[k], ls[k] = d.site_xpos[site_M], d.site_xpos[site_E], d.qpos[rq]
-            gap = max(gap, max(float(np.linalg.norm(d.site_xpos[a] - d.site_xpos[b]))
-                               for a, b in pairs))
-            angle, rate = d.qpos[sq], d.qvel[sv]
-            duty = max(duty, float(np.max(np.abs((targets - angle) / servo.band
-                                                 - np.asarray(servo.kd) * rate))))
-            if not np.all(np.isfinite(d.qpos)) or np.any(d.qpos[rq] < lo) \
-                    or np.any(d.qpos[rq] > hi):
-                failed, last = f"a rod left its stroke or the state is not finite at t = " \
-                               f"{times[k]:.3f} s", k
-                break
-            cmd = ctrl(float(times[k]), d.qpos[rq].copy(), d.qvel[rv].copy())
-            if cmd.servo_targets is not None:
-                targets = np.asarray(cmd.servo_targets, dtype=float)
-            if k == n:
-                break
-            d.ctrl[:3] = cmd.voltages
-            d.ctrl[3:] = targets
-            t0 = time.perf_counter()
-            mujoco.mj_step(m, d)
-            spent += time.perf_counter() - t0
-            mujoco.mj_kinematics(m, d)  # the sites of the new state (outside the timing)
-        best = max(best, last / spent if spent > 0 else 0.0)
-    k = last + 1
-    return _row(f"MuJoCo {mujoco.__version__}, {label}", controller,
-                _deviation(pM[:k], ref.p[:k]), _deviation(pE[:k], ref.p_E[:k]),
-                _deviation(ls[:k], ref.l[:k]), gap, best, last, failed, duty)
+        r = _mujoco_episode(s, controller)
+        best = max(best, r["last"] / r["spent"] if r["spent"] > 0 else 0.0)
+    k = min(r["last"], s.n) + 1
+    row = _row(f"MuJoCo {mujoco.__version__}, {label}", controller,
+               _deviation(r["M"][:k], s.ref.p[:k]), _deviation(r["E"][:k], s.ref.p_E[:k]),
+               _deviation(r["l"][:k], s.ref.l[:k]), float(np.max(r["gap"][:k])),
+               float(r["gap"][k - 1]), best, r["last"], r["failed"], r["duty"])
+    row["hold_loop_gap_m"] = float(r["gap"][r["last"]]) if r["failed"] is None else None
+    return row
 
 
 def _mujoco_options() -> dict[str, Any]:
@@ -233,14 +263,14 @@ def _fmt_gap(x: float) -> str:
 
 def markdown(rows: list[dict[str, Any]]) -> str:
     head = ("controller", "engine", "RMS M [mm]", "max M [mm]", "RMS E [mm]", "RMS l [mm]",
-            "max loop gap [m]",
+            "max loop gap [m]", "loop gap at the end [m]",
             "physics steps/s", "max servo duty", "ended early")
     lines = ["| " + " | ".join(head) + " |", "|---|---|" + "---:|" * (len(head) - 3) + "---|"]
     for r in rows:
         duty = "" if r["max_servo_duty"] is None else f"{r['max_servo_duty']:.2f}"
         lines.append(f"| {r['controller']} | {r['engine']} | {r['rms_M_mm']:.3g} | "
                      f"{r['max_M_mm']:.3g} | {r['rms_E_mm']:.3g} | {r['rms_l_mm']:.3g} | "
-                     f"{_fmt_gap(r['max_loop_gap_m'])} | "
+                     f"{_fmt_gap(r['max_loop_gap_m'])} | {_fmt_gap(r['end_loop_gap_m'])} | "
                      f"{r['steps_per_s']:.0f} | {duty} | {r['failed'] or 'no'} |")
     return "\n".join(lines)
 
@@ -252,9 +282,15 @@ def verdict(rows: list[dict[str, Any]]) -> list[str]:
     for r in rows:
         if r["engine"].startswith("MuJoCo"):
             ratio = r["max_loop_gap_m"] / plant_gap if plant_gap > 0 else math.inf
+            hold = r["hold_loop_gap_m"]
+            kind = ("ran to the end" if hold is None else
+                    f"{hold * 1e3:.3g} mm after {HOLD_S:g} s at rest: "
+                    + ("the closures' deflection under the load, not a growing drift"
+                       if hold <= 1.1 * r["end_loop_gap_m"] else "it keeps growing: a drift"))
             out.append(f"{r['controller']}, {r['engine']}: the closures open by up to "
                        f"{r['max_loop_gap_m'] * 1e3:.3g} mm ({ratio:.2g} x the plant's "
-                       f"largest gap of {plant_gap:.1e} m); M deviates {r['rms_M_mm']:.3g} mm RMS")
+                       f"largest gap of {plant_gap:.1e} m), {r['end_loop_gap_m'] * 1e3:.3g} mm "
+                       f"at the end of the move, {kind}; M deviates {r['rms_M_mm']:.3g} mm RMS")
     return out
 
 

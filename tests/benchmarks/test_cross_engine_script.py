@@ -27,7 +27,9 @@ def test_mujoco_feedforward_run_on_the_exported_model(tmp_path):
     pytest.importorskip("mujoco", reason="MuJoCo is not installed (the [mujoco] extra)")
     ce = _module()
     stiff = ce.mujoco_run("feedforward", (0.002, 1.0), "stiff", 1, tmp_path)
-    assert stiff["failed"] is None and stiff["steps"] == 3200
+    assert stiff["failed"] is None and stiff["steps"] == 3200 + 1000  # the move, the hold
+    # at rest for a second the gap stays: a deflection of the soft closure, not a drift
+    assert stiff["hold_loop_gap_m"] == pytest.approx(stiff["end_loop_gap_m"], rel=0.1)
     assert 1e-7 < stiff["max_loop_gap_m"] < 5e-5
     assert stiff["rms_M_mm"] < 0.1 and stiff["max_servo_duty"] < 1.0
     soft = ce.mujoco_run("feedforward", None, "default", 1, tmp_path)
