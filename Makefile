@@ -109,5 +109,8 @@ compare: $(STAMP)
 	$(BIN)/python -m agents.compare --group sac $(SAC_RUNS) --group ppo $(PPO_RUNS) \
 		--episodes 20 --json docs/data/rl_comparison.json --markdown docs/data/rl_comparison.md \
 		--profile docs/figures/rl_profile_combined.png
+	$(BIN)/python -m agents.evaluate --baselines --baseline-dts 0.01 --split validation \
+		--conditions combined --episodes 10 --json docs/data/rl_validation_baselines.json
 	$(BIN)/python -m agents.curves $(SAC_RUNS) $(PPO_RUNS) --out docs/figures/rl_curves.png \
-		--json docs/data/rl_curves.json
+		--json docs/data/rl_curves.json --reference-rows docs/data/rl_validation_baselines.json \
+		--reference-controllers dob@10ms adaptive@10ms

@@ -33,7 +33,7 @@ from tripod.benchmarking.statistics import DEFAULT_CI, DEFAULT_REPS, bootstrap_c
 from tripod.benchmarking.tables import json_safe
 
 __all__ = ["RunCurve", "METRICS", "find_runs", "load_runs", "group_runs", "summarize", "curves",
-           "plot", "build_parser", "main"]
+           "reference_levels", "plot", "build_parser", "main"]
 
 #: The plotted metrics: key of :class:`RunCurve` -> axis label.
 METRICS = {"returns": "validation return", "tracking_rms_mm": "RMS error of E [mm]"}
@@ -187,8 +187,30 @@ def curves(paths: Sequence[str | Path], group_by: Sequence[str] = (), *, reps: i
     return out
 
 
-def plot(entries: Sequence[dict[str, Any]], out: str | Path, title: str | None = None) -> Path:
+def reference_levels(rows: Sequence[dict[str, Any]], condition: str | None = None
+                     ) -> dict[str, float]:
+    """Controller label -> mean RMS error of E (mm) from rows of :mod:`agents.evaluate` (e.g. the
+    classical controllers on the validation episodes the curves are scored on), for one
+    ``condition`` (``None``: the rows must all share one).
+
+    Raises:
+        ValueError: rows of several conditions and no ``condition``, or no row left.
+    """
+    conds = {r["condition"] for r in rows}
+    if condition is None:
+        if len(conds) != 1:
+            raise ValueError(f"reference rows of several conditions {sorted(conds)}: name one")
+        condition = conds.pop()
+    levels = {r["controller"]: float(r["rms_mm"]) for r in rows if r["condition"] == condition}
+    if not levels:
+        raise ValueError(f"no reference row of condition {condition!r}")
+    return levels
+
+
+def plot(entries: Sequence[dict[str, Any]], out: str | Path, title: str | None = None,
+         references: dict[str, float] | None = None) -> Path:
     """Plot :func:`curves` entries into a PNG (one panel per logged metric; Agg backend).
+    ``references`` (label -> mm) are drawn as dashed horizontal lines on the error panel.
 
     Returns:
         The written path.
@@ -212,6 +234,10 @@ def plot(entries: Sequence[dict[str, Any]], out: str | Path, title: str | None =
             lo, hi = np.asarray(s["ci_low"], dtype=float), np.asarray(s["ci_high"], dtype=float)
             if np.isfinite(lo).any():
                 ax.fill_between(t, lo, hi, color=line.get_color(), alpha=0.2, linewidth=0)
+        if metric == "tracking_rms_mm":
+            for i, (label, level) in enumerate((references or {}).items()):
+                ax.axhline(level, linestyle="--", linewidth=1, color=f"C{(i + 5) % 10}",
+                           label=label)
         ax.set_xlabel("env steps")
         ax.set_ylabel(METRICS[metric])
         ax.grid(True, alpha=0.3)
@@ -239,6 +265,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--reps", type=int, default=DEFAULT_REPS, help="bootstrap resamples")
     p.add_argument("--ci", type=float, default=DEFAULT_CI, help="confidence level of the band")
     p.add_argument("--title", default=None, help="figure title")
+    p.add_argument("--reference-rows", type=Path, default=None, metavar="JSON",
+                   help="rows of agents.evaluate --json (e.g. the classical controllers on the "
+                        "validation episodes) drawn as levels on the error panel")
+    p.add_argument("--reference-controllers", nargs="+", default=None, metavar="NAME",
+                   help="the labels of --reference-rows to draw (default: all)")
     return p
 
 
@@ -255,13 +286,22 @@ def main(argv: list[str] | None = None) -> int:
         parser.error("give --out PNG and/or --json PATH")
     try:
         entries = curves(args.runs, args.group_by, reps=args.reps, ci=args.ci)
+        refs = None
+        if args.reference_rows is not None:
+            refs = reference_levels(json.loads(args.reference_rows.read_text()))
+            if args.reference_controllers:
+                unknown = sorted(set(args.reference_controllers) - set(refs))
+                if unknown:
+                    raise ValueError(f"--reference-controllers {unknown} not in the rows "
+                                     f"({sorted(refs)})")
+                refs = {k: refs[k] for k in args.reference_controllers}
     except (FileNotFoundError, ValueError) as exc:
         parser.exit(2, f"agents.curves: error: {exc}\n")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(json_safe(entries), indent=1) + "\n")
     if args.out:
-        print(f"wrote {plot(entries, args.out, args.title)}")
+        print(f"wrote {plot(entries, args.out, args.title, refs)}")
     for e in entries:
         ret = e["metrics"].get("returns")
         if ret:

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 import yaml
 
-from agents.curves import curves, find_runs, group_runs, load_runs, main, summarize
+from agents.curves import curves, find_runs, group_runs, load_runs, main, reference_levels, summarize
 
 
 def _run(path, algo, steps, returns, tracking=None, **config):
@@ -110,3 +110,33 @@ def test_command_line_writes_png_and_json(sweep, tmp_path, capsys):
     with pytest.raises(SystemExit) as exc:
         main([str(sweep)])
     assert exc.value.code == 2
+
+
+def test_reference_levels_from_evaluate_rows(sweep, tmp_path, capsys):
+    """Rows of agents.evaluate give one level per controller of one condition; rows of several
+    conditions need the condition named; the command line draws them (a different PNG than
+    without) and refuses an unknown --reference-controllers label or mixed conditions."""
+    rows = [{"controller": "dob@10ms", "condition": "combined", "rms_mm": 0.264},
+            {"controller": "adaptive@10ms", "condition": "combined", "rms_mm": 0.253}]
+    assert reference_levels(rows) == {"dob@10ms": 0.264, "adaptive@10ms": 0.253}
+    mixed = [*rows, {"controller": "dob@10ms", "condition": "noise", "rms_mm": 0.2}]
+    with pytest.raises(ValueError, match="several conditions"):
+        reference_levels(mixed)
+    assert reference_levels(mixed, "noise") == {"dob@10ms": 0.2}
+    with pytest.raises(ValueError, match="no reference row"):
+        reference_levels(rows, "payload")
+    ref = tmp_path / "rows.json"
+    ref.write_text(json.dumps(rows))
+    plain, drawn = tmp_path / "plain.png", tmp_path / "drawn.png"
+    assert main([str(sweep), "--out", str(plain), "--reps", "50"]) == 0
+    assert main([str(sweep), "--out", str(drawn), "--reps", "50", "--reference-rows", str(ref),
+                 "--reference-controllers", "dob@10ms"]) == 0
+    assert drawn.read_bytes() != plain.read_bytes()
+    with pytest.raises(SystemExit) as exc:
+        main([str(sweep), "--out", str(drawn), "--reference-rows", str(ref),
+              "--reference-controllers", "pd@10ms"])
+    assert exc.value.code == 2 and "pd@10ms" in capsys.readouterr().err
+    ref.write_text(json.dumps(mixed))
+    with pytest.raises(SystemExit) as exc:
+        main([str(sweep), "--out", str(drawn), "--reference-rows", str(ref)])
+    assert exc.value.code == 2 and "several conditions" in capsys.readouterr().err
