@@ -16,7 +16,7 @@ values of ``--conditions`` that are not condition names are taken as run folders
 ``--conditions nominal payload runs/sac_1`` scores ``runs/sac_1`` on two conditions.
 
 Example:
-    .venv/bin/python -m agents.evaluate agents/pretrained/sac_residual agents/pretrained/sac_voltage \\
+    .venv/bin/python -m agents.evaluate agents/pretrained/sac_dob agents/pretrained/ppo_dob \\
         --episodes 20 --baselines --json docs/rl_table.json --markdown
 """
 

@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import yaml
 
 from agents import PRETRAINED_DIR
 from agents.evaluate import evaluate
@@ -37,6 +38,16 @@ __all__ = ["candidates", "select", "ship", "main"]
 
 #: Files copied from the chosen run folder as they are.
 _RECORDS = ("config.yml", "args.yml", "command.txt", "train_info.yml", "evaluations.npz")
+
+
+def _seed(run: Path) -> int | None:
+    """The training seed of a run: ``args.yml`` (what agents.train was given), else config.yml."""
+    args = run / "args.yml"
+    if args.exists():
+        seed = (yaml.safe_load(args.read_text()) or {}).get("seed")
+        if seed is not None:
+            return seed
+    return load_config(run).get("seed")
 
 
 def candidates(runs: list[Path]) -> list[dict[str, Any]]:
@@ -58,7 +69,7 @@ def candidates(runs: list[Path]) -> list[dict[str, Any]]:
             k = int(np.argmax(returns))
             rms = (float(d["tracking_rms_mm"][k].mean()) if "tracking_rms_mm" in d.files
                    else float("nan"))
-            out.append({"run": str(run), "seed": load_config(run).get("seed"),
+            out.append({"run": str(run), "seed": _seed(run),
                         "best_return": float(returns[k]), "best_step": int(d["timesteps"][k]),
                         "best_rms_mm": rms})
     return out

@@ -28,6 +28,7 @@ def _run(tmp_path, name, seed, returns, *, best_model=True):
         {"algo": "sac", "env_id": "tripod/Packaging-v0", "seed": seed,
          "env_kwargs": {"action_mode": "residual"}}))
     (run / "command.txt").write_text(f"python -m agents.train --seed {seed}\n")
+    (run / "args.yml").write_text(yaml.safe_dump({"seed": seed + 10}))   # what train was given
     r = np.asarray(returns, dtype=float)
     np.savez(run / "evaluations.npz", timesteps=1000 * np.arange(1, r.size + 1),
              results=np.stack([r - 1.0, r + 1.0], axis=1), ep_lengths=np.full((r.size, 2), 320),
@@ -43,7 +44,7 @@ def test_best_seed_is_shipped_with_its_record(tmp_path):
     b, model_b = _run(tmp_path, "b", 1, [-78.0, -74.0, -76.0])
     out = ship.ship([a, b], "tiny", tmp_path / "pretrained")
     sel = json.loads((out / "selection.json").read_text())
-    assert sel["chosen"]["run"] == str(b) and sel["chosen"]["seed"] == 1
+    assert sel["chosen"]["run"] == str(b) and sel["chosen"]["seed"] == 11   # from args.yml
     assert sel["chosen"]["best_step"] == 2000 and sel["chosen"]["best_return"] == -74.0
     assert sel["chosen"]["best_rms_mm"] == pytest.approx(-7.4)
     assert [c["best_return"] for c in sel["candidates"]] == [-75.0, -74.0]

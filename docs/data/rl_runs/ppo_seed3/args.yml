@@ -1,0 +1,17 @@
+algo: ppo
+env_id: tripod/Packaging-v1
+env_kwargs: {}
+hyperparams: {}
+timesteps: 1000000
+seed: 3
+n_envs: null
+vec_env: auto
+sim_threads: 1
+device: cpu
+threads: 1
+verbose: 0
+tensorboard: null
+eval_freq: 100000
+eval_episodes: 10
+eval_condition: combined
+deterministic: true
