@@ -22,6 +22,8 @@ from tripod.trajectories import PackagingParabola
 
 __all__ = ["plot_episode", "plot_comparison", "control_demo"]
 
+#: Control period of the demo, s (the paper's 1 kHz; the titles say so).
+_CONTROL_DT = 1e-3
 _LEG_COLOURS = ("tab:blue", "tab:orange", "tab:green")
 
 
@@ -112,11 +114,12 @@ def control_demo(out_dir, controllers: Sequence[str] | None = None
     logs: dict[str, SimulationLog] = {}
     rows, paths = [], []
     for name in names:
-        log, sc = bm.run_spec(spec, bm.make_controller(name), move)
+        log, sc = bm.run_spec(spec, bm.make_controller(name, control_dt=_CONTROL_DT), move,
+                              control_dt=_CONTROL_DT)
         if log is None:
             raise RuntimeError(f"{name}: the episode could not run: {sc['event']}")
         logs[name] = log
-        rows.append(bm.aggregate(name, "nominal", [sc]))
+        rows.append(bm.aggregate(name, "nominal", [sc], control_dt=_CONTROL_DT))
         paths.append(plot_episode(log, out / f"control_{name}.png",
                                   title=f"{name} on the packaging move (nominal plant, 1 kHz)"))
     paths.append(plot_comparison(logs, out / "control_comparison.png"))
