@@ -5,36 +5,40 @@ paper's packaging move (7); see :class:`PackagingEnv` for the spaces, rewards an
 ``step`` is laid out as gymnasium's v5 MuJoCo envs: simulate, then the observation
 (:meth:`PackagingEnv._get_obs`), the reward terms (:meth:`PackagingEnv._get_rew`) and the
 termination (:meth:`PackagingEnv._termination`). The 3-D view is
-:class:`tripod.viz.renderer.TripodRenderer`.
-
-The vector envs compute the observations and rewards of N envs with the array functions
-:func:`observations` and :func:`reward_terms`; the single env computes the same for its one env
-in scalar arithmetic (numpy's per-call cost on 3-vectors was most of its step), with the same
-operations in the same order, so the results are equal to the last bit
-(``tests/envs/test_packaging.py`` holds the two equal; change them together).
+:class:`tripod.viz.renderer.TripodRenderer`. Its parts, re-exported here:
+:mod:`envs.packaging_terms`, the array functions :func:`observations` and :func:`reward_terms` of
+the vector envs and their scalar twins of the single env, equal to the last bit
+(``tests/envs/test_packaging.py`` holds the two equal; change them together);
+:mod:`envs.packaging_command`, the command of an action; :mod:`envs.packaging_episode`, the
+conditions of an episode.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from tripod.control import CompensatingController
-from tripod.control.compensating_batch import BatchCompensatingController
-from tripod.exceptions import NonFiniteInputError, TripodError, WorkspaceError
-from tripod.model import compiled
-from tripod.model import kinematics as kin
-from tripod.model.robot import Tripod
-from tripod.model.servo import ServoModel
+from envs.packaging_command import _ACTION_TOL, V0_HOLD, PackagingCommand  # noqa: F401 (re-exported)
+from envs.packaging_episode import EpisodeOptions, draw_episode
+from envs.packaging_terms import (
+    _OBS_BOUND,
+    OBSERVATION_NAMES,
+    OBSERVATION_SCALES,
+    _reference,
+    _step_table,
+    observations,
+    reward_terms,  # noqa: F401 (re-exported)
+    scalar_observation,
+    scalar_reward_terms,
+)
+from tripod.exceptions import TripodError
 from tripod.parameters import Parameters
 from tripod.sim import BACKENDS, Plant
 from tripod.trajectories import PackagingParabola
-from tripod.trajectories.reference import reference_samples
 from tripod.viz.renderer import TripodRenderer
 
 __all__ = [
@@ -48,56 +52,14 @@ __all__ = [
 
 #: Action modes of :class:`PackagingEnv`.
 ACTION_MODES = ("voltage", "residual")
-#: The discretisation of the residual mode's compensating controller in v0: tripod 0.1's
-#: (``tripod.control.compensating.held_law``), kept so that v0's dynamics do not change.
-V0_HOLD = "commanded"
 #: Steps of the default episode: tau = 3.2 s at control_dt = 10 ms.
 DEFAULT_MAX_EPISODE_STEPS = 320
 
-#: Names of the observation entries, in order.
-OBSERVATION_NAMES = (
-    *(f"e_l{i}" for i in (1, 2, 3)),        # l_pr - l_meas
-    *(f"e_dl{i}" for i in (1, 2, 3)),       # dl_pr - dl_meas
-    *(f"l{i}_pr" for i in (1, 2, 3)),       # (l_pr - l_mid) / half stroke
-    *(f"dl{i}_pr" for i in (1, 2, 3)),
-    *(f"ddl{i}_pr" for i in (1, 2, 3)),
-    "phase",
-    *(f"prev_action{i}" for i in (1, 2, 3)),
-)
-#: Scale of each observation entry (entry = quantity / scale), SI units; see the class docstring.
-OBSERVATION_SCALES = np.array(
-    [0.005] * 3 + [0.02] * 3 + [0.175] * 3 + [0.16] * 3 + [0.5] * 3 + [1.0] + [1.0] * 3)
-_OBS_BOUND = 10.0
-_INV_SCALE = 1.0 / OBSERVATION_SCALES
-# The observation's entries by origin: readings (0-5), programme (6-14), phase and previous
-# action (15-18); the single env's scalar observation (PackagingEnv._get_obs) uses these.
-_READING_COLUMNS, _PROGRAMME_COLUMNS, _TAIL_COLUMNS = slice(0, 6), slice(6, 15), slice(15, 19)
-# 1 / scale of the entries that change with the readings and the action (0-5, 15-18).
-_INV_LIVE = tuple(_INV_SCALE[_READING_COLUMNS].tolist() + _INV_SCALE[_TAIL_COLUMNS].tolist())
-# Tolerance on the action bounds for float32 rounding of an action at +-1.
-_ACTION_TOL = 1e-6
 # Errors of the controller or the plant that end an episode (termination) instead of raising.
 _STEP_ERRORS = (TripodError, FloatingPointError, np.linalg.LinAlgError)
 
 
-@dataclass(frozen=True)
-class EpisodeOptions:
-    """The physical conditions of one episode (what ``reset(options=...)`` can fix).
-
-    Attributes:
-        payload_mass: True payload mass m_w, kg (the compensating controller assumes 2 kg).
-        friction_scale: Factor on the rod friction xi (1 = nominal).
-        noise_std: Potentiometer noise standard deviation, m.
-        seed: Seed of the plant's sensor noise (``None``: drawn from ``np_random``).
-    """
-
-    payload_mass: float
-    friction_scale: float
-    noise_std: float
-    seed: int | None = None
-
-
-class PackagingEnv(gym.Env):
+class PackagingEnv(PackagingCommand, gym.Env):
     r"""
     ## Description
     The tripod parallel manipulator carries a payload from the container to the conveyor along the
@@ -309,29 +271,8 @@ class PackagingEnv(gym.Env):
         return self._meas
 
     def _draw_episode(self, options: dict[str, Any] | None) -> EpisodeOptions:
-        rng = self.np_random
-        m_w = (float(rng.uniform(*self.payload_range)) if self.randomize_payload
-               else self.params.m_w)
-        xi = (float(rng.uniform(*self.friction_range)) if self.randomize_friction else 1.0)
-        noise_seed = int(rng.integers(0, 2**31 - 1))
-        opts = dict(options or {})
-        spec = opts.pop("episode", None)
-        if spec is not None:
-            m_w = float(spec.payload_mass)
-            xi = float(spec.friction_scale)
-            noise = float(spec.noise_std)
-            if getattr(spec, "seed", None) is not None:
-                noise_seed = int(spec.seed)
-        else:
-            noise = self.sensor_noise_std
-        m_w = float(opts.pop("payload_mass", m_w))
-        xi = float(opts.pop("friction_scale", xi))
-        noise = float(opts.pop("noise_std", noise))
-        noise_seed = int(opts.pop("noise_seed", noise_seed))
-        if opts:
-            raise ValueError(f"unknown reset option(s) {sorted(opts)}; valid: episode, payload_mass, "
-                             "friction_scale, noise_std, noise_seed")
-        return EpisodeOptions(m_w, xi, noise, noise_seed)
+        """The conditions of the next episode (:func:`envs.packaging_episode.draw_episode`)."""
+        return draw_episode(self, options)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         """Start a packaging move at rest; see the class docstring for ``options``.
@@ -374,19 +315,11 @@ class PackagingEnv(gym.Env):
 
     def _get_obs(self) -> np.ndarray:
         """The observation of the current step and readings: :func:`observations` for one env
-        in scalar arithmetic (the same operations, equal to it bit for bit; the programme's
-        entries come from the step table)."""
+        in scalar arithmetic (:func:`envs.packaging_terms.scalar_observation`, equal to it bit
+        for bit; the programme's entries come from the step table)."""
         k = self._k
-        row = self._steps[self._ref_index(k)]
-        l_pr, dl_pr = row.l, row.dl
-        l0, l1, l2 = self._meas[0].tolist()
-        d0, d1, d2 = self._meas[1].tolist()
-        p0, p1, p2 = self._prev_action.tolist()
-        phase = 2.0 * min(k * self.control_dt / self.tau, 1.0) - 1.0
-        live = (l_pr[0] - l0, l_pr[1] - l1, l_pr[2] - l2, dl_pr[0] - d0, dl_pr[1] - d1,
-                dl_pr[2] - d2, phase, p0, p1, p2)
-        b = _bounded([x * s for x, s in zip(live, _INV_LIVE, strict=True)])
-        return np.array(b[:6] + row.programme + b[6:], dtype=np.float32)
+        return scalar_observation(self._steps[self._ref_index(k)], k, *self._meas,
+                                  self._prev_action, self.control_dt, self.tau)
 
     def observation_at(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray,
                        prev_action: np.ndarray) -> np.ndarray:
@@ -401,92 +334,6 @@ class PackagingEnv(gym.Env):
         return observations(self._ref, np.array([k]), np.asarray(l_meas)[None],
                             np.asarray(dl_meas)[None], np.asarray(prev_action)[None],
                             self.control_dt, self.tau, self._l_mid)[0]
-
-    def compensating_controller(self):
-        """The compensating controller of the residual mode (created on first use)."""
-        if self.controller is None:
-            self.controller = CompensatingController(model_variant="reduced",
-                                                     control_dt=self.control_dt,
-                                                     hold_compensation=V0_HOLD)
-            self.controller.reset(self.trajectory)
-        return self.controller
-
-    def voltages(self, action: np.ndarray) -> np.ndarray:
-        """The actuator voltages (3,), V, that ``action`` commands now (current measurement)."""
-        return self.command(action, self._k, *self._meas)[0]
-
-    @staticmethod
-    def _check_action(action) -> np.ndarray:
-        """``action`` as a float (3,) array in [-1, 1]; NaN or out of range is refused."""
-        a = np.asarray(action, dtype=float).reshape(-1)
-        if a.shape != (3,):
-            raise ValueError(f"action must have 3 entries, got shape {np.shape(action)}")
-        a0, a1, a2 = a.tolist()
-        if not (math.isfinite(a0) and math.isfinite(a1) and math.isfinite(a2)):
-            raise NonFiniteInputError(f"action contains NaN or infinity: {a.tolist()}")
-        if max(abs(a0), abs(a1), abs(a2)) > 1.0 + _ACTION_TOL:
-            raise ValueError(f"action {a.tolist()} is outside the action space [-1, 1]")
-        return a
-
-    def command(self, action: np.ndarray, k: int, l_meas: np.ndarray,
-                dl_meas: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The voltages (3,), V, and servo targets (3,), rad, of ``action`` at control step ``k``.
-
-        In residual mode this evaluates the compensating controller on the readings ``l_meas``
-        (m) and ``dl_meas`` (m/s) and uses its servo targets, so that a zero action is exactly
-        that controller; in voltage mode the targets are :meth:`servo_targets`. The voltages
-        are clipped to +-u_max.
-        """
-        a = self._check_action(action)
-        if self.action_mode == "residual" and self._batch_controller() is not None:
-            l_meas = kin.as_finite_vector(l_meas, "l_meas", 3)
-            dl_meas = kin.as_finite_vector(dl_meas, "dl_meas", 3)
-        return self._command(a, k, l_meas, dl_meas)
-
-    def _command(self, a: np.ndarray, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`command` of a checked action on readings known to be finite (the step's own),
-        in scalar arithmetic: u = u_max a, or base + residual_scale a, clipped to +-u_max."""
-        a0, a1, a2 = a.tolist()
-        u_max = self.u_max
-        if self.action_mode == "voltage":
-            u = (u_max * a0, u_max * a1, u_max * a2)
-            servo = self.servo_targets(k)
-        else:
-            base, servo = self._base_command(k, l_meas, dl_meas)
-            b0, b1, b2 = base.tolist()
-            rs = self.residual_scale
-            u = (b0 + rs * a0, b1 + rs * a1, b2 + rs * a2)
-        return np.array([_clipped(x, u_max) for x in u]), servo
-
-    def _batch_controller(self) -> BatchCompensatingController | None:
-        """The compiled compensating controller (created on first use), or ``None`` when the
-        env runs the Python one (the Python plant, or no compiled extension)."""
-        if self._compiled_controller is None and self.plant_backend != "python" and (
-                compiled.extension() is not None):
-            self._compiled_controller = BatchCompensatingController(
-                self.trajectory, control_dt=self.control_dt, hold_compensation=V0_HOLD)
-        return self._compiled_controller
-
-    def _base_command(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray
-                      ) -> tuple[np.ndarray, np.ndarray]:
-        """The compensating controller's voltages and servo targets on finite readings: compiled
-        (:class:`tripod.control.compensating_batch.BatchCompensatingController`, equal to the Python one to
-        ~1e-14 V) when the plant is, else :meth:`compensating_controller`."""
-        ctrl = self._batch_controller()
-        if ctrl is not None:
-            u, targets, ok = ctrl(k, l_meas, dl_meas)   # an integer k: the one-plant path
-            if not ok[0]:
-                raise WorkspaceError(f"the readings l = {np.asarray(l_meas).tolist()} m have no "
-                                     "regular pose of the tripod")
-            return u[0], targets
-        cmd = self.compensating_controller()(k * self.control_dt, l_meas, dl_meas)
-        return np.asarray(cmd.voltages, float)[:3], np.asarray(cmd.servo_targets, float)
-
-    def servo_targets(self, k: int) -> np.ndarray:
-        """Servo targets (psi, alpha, beta) at control step ``k``, rad: the programmed angles
-        (psi = -gamma_pr, alpha = beta = 0) with the servo's rate lead (voltage mode)."""
-        return self._ref["servo"][self._ref_index(k)]
 
     def step(self, action):
         """Hold the commanded voltages for one control period.
@@ -568,23 +415,10 @@ class PackagingEnv(gym.Env):
 
     def _reward_terms(self, a: np.ndarray, u: np.ndarray, err: float, terminated: bool
                       ) -> tuple[float, float, float, float]:
-        """:func:`reward_terms` of this env's step in scalar arithmetic (the same operations in
-        the same order, equal to it bit for bit): tracking, effort, smoothness, termination."""
-        a0, a1, a2 = a.tolist()
-        p0, p1, p2 = self._prev_action.tolist()
-        u_max = self.u_max
-        u0, u1, u2 = u.tolist()
-        x0, x1, x2 = u0 / u_max, u1 / u_max, u2 / u_max
-        d0, d1, d2 = a0 - p0, a1 - p1, a2 - p2
-        track = -self.tracking_weight * (min(err, self.max_tracking_error) / 0.01)
-        effort = -self.effort_weight * ((x0 * x0 + x1 * x1 + x2 * x2) / 3)
-        smooth = -self.smoothness_weight * ((d0 * d0 + d1 * d1 + d2 * d2) / 3)
-        term = 0.0
-        if terminated:
-            steps_left = max(0, self._n_steps - self._k)
-            term = -(self.termination_penalty + self.tracking_weight
-                     * (self.max_tracking_error / 0.01) * steps_left)
-        return track, effort, smooth, term
+        """:func:`reward_terms` of this env's step in scalar arithmetic
+        (:func:`envs.packaging_terms.scalar_reward_terms`, equal to it bit for bit): tracking,
+        effort, smoothness, termination."""
+        return scalar_reward_terms(self, a, self._prev_action, u, err, terminated, self._k)
 
     # --- rendering ----------------------------------------------------------------------------
     def render(self):
@@ -607,91 +441,9 @@ class PackagingEnv(gym.Env):
             self._renderer = None
 
 
-def _reference(params: Parameters, traj: PackagingParabola, dt: float) -> dict[str, np.ndarray]:
-    """Programmed quantities at the control instants k dt, k = 0..round(tau / dt) (each (N, .)),
-    from :func:`tripod.trajectories.reference.reference_samples` (the samples ``run_episode``
-    uses)."""
-    n = int(round(traj.duration / dt)) + 1
-    t = np.minimum(np.arange(n) * dt, traj.duration)
-    t[-1] = traj.duration
-    ref = reference_samples(params, traj, t)
-    # servo targets with the rate lead, as the compensating controller's (no torque feed-forward)
-    servo = ServoModel.for_robot(Tripod("full", params=params)).target_for(ref.gripper, ref.dgripper)
-    return {"t": t, "M": ref.p, "E": ref.p_E, "l": ref.l, "dl": ref.dl, "ddl": ref.ddl,
-            "servo": servo}
-
-
-@dataclass(frozen=True)
-class _StepRow:
-    """What one control step of the programme gives the single env's observation and error,
-    as floats: l_pr (3) m, dl_pr (3) m/s, the observation's programme entries 6-14 (scaled and
-    bounded as :func:`observations` does them) and E_pr (3,) m."""
-
-    l: list[float]
-    dl: list[float]
-    programme: list[float]
-    E: np.ndarray
-
-
-def _step_table(ref: dict[str, np.ndarray], l_mid: float) -> list[_StepRow]:
-    """The :class:`_StepRow` of every control step of ``ref``; the programme's entries by the
-    same numpy operations as :func:`observations`."""
-    prog = np.hstack([ref["l"] - l_mid, ref["dl"], ref["ddl"]]) * _INV_SCALE[_PROGRAMME_COLUMNS]
-    np.clip(prog, -_OBS_BOUND, _OBS_BOUND, out=prog)
-    np.nan_to_num(prog, copy=False, nan=_OBS_BOUND)
-    return [_StepRow(l, dl, p, E) for l, dl, p, E in zip(
-        ref["l"].tolist(), ref["dl"].tolist(), prog.tolist(), ref["E"], strict=True)]
-
-
-def _bounded(values: list[float]) -> list[float]:
-    """The ``values`` clipped to +-_OBS_BOUND, NaN mapped to +_OBS_BOUND (np.clip, then
-    np.nan_to_num)."""
-    b = _OBS_BOUND
-    return [b if (x != x or x > b) else (-b if x < -b else x) for x in values]
-
-
-def _clipped(x: float, bound: float) -> float:
-    """``x`` clipped to +-``bound`` as np.clip does it (NaN stays NaN)."""
-    if x > bound:
-        return bound
-    return -bound if x < -bound else x
-
-
 def _all_finite(q: np.ndarray, v: np.ndarray) -> bool:
     """Whether every entry of the float vectors ``q`` and ``v`` is finite: a finite sum says
     so at once; otherwise each entry is looked at (the sum can overflow)."""
     if math.isfinite(sum(q.tolist()) + sum(v.tolist())):
         return True
     return bool(np.isfinite(q).all() and np.isfinite(v).all())
-
-
-def observations(ref: dict[str, np.ndarray], k: np.ndarray, l_meas: np.ndarray,
-                 dl_meas: np.ndarray, prev_action: np.ndarray, control_dt: float, tau: float,
-                 l_mid: float) -> np.ndarray:
-    """The observations (N, 19) float32 of N envs at control steps ``k`` (N,) for their readings
-    (N, 3) m and m/s and previous actions (N, 3); the table of the class docstring. The single
-    env's scalar twin is :meth:`PackagingEnv._get_obs`."""
-    i = np.minimum(k, ref["l"].shape[0] - 1)
-    phase = 2.0 * np.minimum(k * control_dt / tau, 1.0) - 1.0
-    raw = np.concatenate([ref["l"][i] - l_meas, ref["dl"][i] - dl_meas, ref["l"][i] - l_mid,
-                          ref["dl"][i], ref["ddl"][i], phase[:, None], prev_action], axis=1)
-    obs = raw * _INV_SCALE
-    np.clip(obs, -_OBS_BOUND, _OBS_BOUND, out=obs)
-    np.nan_to_num(obs, copy=False, nan=_OBS_BOUND)
-    return obs.astype(np.float32)
-
-
-def reward_terms(cfg: PackagingEnv, a: np.ndarray, prev: np.ndarray, u: np.ndarray,
-                 err: np.ndarray, terminated: np.ndarray, k: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The reward terms (tracking, effort, smoothness, termination), each (N,), of N steps with
-    the weights of ``cfg``: actions (N, 3), previous actions, voltages (N, 3) V, errors of E (N,)
-    m, termination flags and control steps after the step (N,). The single env's scalar twin
-    is :meth:`PackagingEnv._reward_terms`."""
-    track = -cfg.tracking_weight * (np.minimum(err, cfg.max_tracking_error) / 0.01)
-    effort = -cfg.effort_weight * np.mean((u / cfg.u_max) ** 2, axis=1)
-    smooth = -cfg.smoothness_weight * np.mean((a - prev) ** 2, axis=1)
-    steps_left = np.maximum(0, cfg._n_steps - k)
-    term = np.where(terminated, -(cfg.termination_penalty + cfg.tracking_weight
-                                  * (cfg.max_tracking_error / 0.01) * steps_left), 0.0)
-    return track, effort, smooth, term

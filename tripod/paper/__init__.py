@@ -18,10 +18,13 @@ The route is independent of the Pinocchio model; only the evidence compares the 
 * :mod:`~tripod.paper.rigid_body` -- an independent rigid-body model in either joint order of
   the gripper (the project's, or the paper's gamma -> alpha -> psi -> beta), the reference of the
   paper's energies and of (13) in the paper's own order;
-* :mod:`~tripod.paper.checks` (with :mod:`~tripod.paper.evidence_context` and
-  :mod:`~tripod.paper.errata_table`) -- the checks against Pinocchio and the rigid body behind
-  ``docs/errata.md``; :mod:`~tripod.paper.verdicts` -- the verdict on each printed formula
-  (paper error, convention, holds) in the paper's frame and the project's;
+* :mod:`~tripod.paper.checks` (the table of the checks by equation group in
+  :mod:`~tripod.paper.checks_geometry`, :mod:`~tripod.paper.checks_energy`,
+  :mod:`~tripod.paper.checks_dynamics` and :mod:`~tripod.paper.checks_control`, with
+  :mod:`~tripod.paper.evidence_context` and :mod:`~tripod.paper.errata_table`) -- the checks
+  against Pinocchio and the rigid body behind ``docs/errata.md``; :mod:`~tripod.paper.verdicts`
+  -- the verdict on each printed formula (paper error, convention, holds) in the paper's frame
+  and the project's;
   :mod:`~tripod.paper.reporting` -- their Markdown report, ``python -m tripod.paper --report``;
 * :mod:`~tripod.paper.routes` -- forces along the move by route (Pinocchio, paper, printed).
 

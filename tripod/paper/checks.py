@@ -7,6 +7,10 @@ Each check of :data:`CHECKS` takes the shared samples (an
 (the packaging move) or ``"rand"`` (the random states). :func:`run_checks` runs some or all of
 them, :func:`tripod.paper.errata_table.rows` turns their errors into the rows of the errata
 table, and :func:`evidence` assembles everything that ``python -m tripod.paper --report`` prints.
+The checks themselves live by equation group, as the route does: (1)-(5) and the programmed
+angles in :mod:`~tripod.paper.checks_geometry`, (6) in :mod:`~tripod.paper.checks_energy`,
+(8)-(18) in :mod:`~tripod.paper.checks_dynamics`, (7) and (19)-(21) in
+:mod:`~tripod.paper.checks_control`; this module is their table and re-exports each of them.
 The tests (``tests/paper/``) run the checks they assert on one shared context instead of the
 whole evidence.
 """
@@ -18,14 +22,49 @@ from collections.abc import Callable, Iterable
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
-from tripod.paper import rigid_body
-from tripod.paper._index import AL, BE, DEL, PHI, PSI, G, L, X, Y, Z
-from tripod.paper.control import commanded_accelerations, packaging_path, voltages
+from tripod.paper._index import L
+from tripod.paper.checks_control import (
+    TIME_STEP,
+    _pinocchio_voltages,
+    check_compensating_law,
+    check_packaging_path,
+    check_time_law,
+    check_voltages,
+)
+from tripod.paper.checks_dynamics import (
+    check_constraint_forces,
+    check_cramer,
+    check_equation_lhs,
+    check_force_formulas,
+    check_forces_full,
+    check_forces_reduced,
+    check_gripper_equations,
+    check_peaks,
+    check_servo_torques,
+)
+from tripod.paper.checks_energy import (
+    BETA_TERMS,
+    check_beta_dependence,
+    check_energies,
+    check_joint_order,
+    check_mass_matrix,
+)
+from tripod.paper.checks_geometry import (
+    FD_STEP,
+    _tag,
+    check_constraint_jacobian,
+    check_constraints,
+    check_constructive_angle,
+    check_direction_cosines,
+    check_kinematic_state,
+    check_leg_lengths,
+    check_multiplier_matrix,
+    check_phi_arguments,
+    check_programmed_angles,
+)
+from tripod.paper.control import voltages
 from tripod.paper.cramer import cramer_study
-from tripod.paper.dynamics import actuator_forces, equation_lhs, held_gripper_equations, multiplier_matrix
-from tripod.paper.energy import kinetic_energy, mass_matrix, potential_energy, reduced_inertias
 from tripod.paper.errata_table import rows
 from tripod.paper.evidence_context import (
     ACCELERATION_RANGE,
@@ -33,16 +72,9 @@ from tripod.paper.evidence_context import (
     GRIPPER_RATE_RANGE,
     VELOCITY_RANGE,
     EvidenceContext,
-    MaxErrors,
 )
 from tripod.paper.geometry import (
-    constraint_jacobian,
-    constraints,
-    constructive_angle,
-    direction_cosines,
-    leg_lengths,
     printed_phi_bound,
-    programmed_angle_arguments,
     programmed_angles,
 )
 from tripod.paper.verdicts import verdict_rows
@@ -87,412 +119,6 @@ __all__ = [
     "run_checks",
     "voltage_checks",
 ]
-
-#: Step of the central differences of the Jacobian check (4) J, in the paper's coordinates.
-FD_STEP = 1e-6
-
-
-def _tag(printed: bool) -> str:
-    return "printed" if printed else "corrected"
-
-
-# ----------------------------------------------------------------------------------------------
-# (1)-(5) and the programmed angles
-# ----------------------------------------------------------------------------------------------
-def check_kinematic_state(ctx: EvidenceContext) -> dict[str, float]:
-    """The paper's kinematic chain against Pinocchio's ``state_from_point`` (q, v and a)."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        err.add("kinematic state", s.where,
-                np.concatenate([s.paper.q - s.x, s.paper.v - s.w, s.paper.a - s.acc]))
-    return err
-
-
-def check_direction_cosines(ctx: EvidenceContext) -> dict[str, float]:
-    """(1) against the transposed rotation of Pinocchio's leg joints."""
-    model = ctx.full.model
-    data = model.createData()
-    joints = [model.getJointId(f"leg{i + 1}_delta") for i in range(3)]
-    err = MaxErrors()
-    for s in ctx.samples:
-        pin.forwardKinematics(model, data, s.qf)
-        for i in range(3):
-            err.add("(1)", s.where,
-                    direction_cosines(s.x[i], s.x[3 + i]) - data.oMi[joints[i]].rotation.T)
-    return err
-
-
-def check_leg_lengths(ctx: EvidenceContext) -> dict[str, float]:
-    """(2) against the reduced model's leg lengths."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        err.add("(2)", s.where, leg_lengths(ctx.params, s.p) - ctx.reduced.lengths(s.qr))
-    return err
-
-
-def check_constructive_angle(ctx: EvidenceContext) -> dict[str, float]:
-    """(3) against the full model's gamma."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        err.add("(3)", s.where, constructive_angle(s.p) - ctx.full.to_paper(s.qf)[G])
-    return err
-
-
-def check_constraints(ctx: EvidenceContext) -> dict[str, float]:
-    """f_1..f_10 of (4) at the full model's poses."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        err.add("(4) f", s.where, constraints(ctx.params, ctx.full.to_paper(s.qf)))
-    return err
-
-
-def check_constraint_jacobian(ctx: EvidenceContext) -> dict[str, float]:
-    """The analytic Jacobian of (4) against central differences (step :data:`FD_STEP`)."""
-    h = FD_STEP
-    err = MaxErrors()
-    for s in ctx.samples:
-        fd = np.column_stack([(constraints(ctx.params, s.x + h * e)
-                               - constraints(ctx.params, s.x - h * e)) / (2 * h)
-                              for e in np.eye(16)])
-        err.add("(4) J", s.where, constraint_jacobian(ctx.params, s.x) - fd)
-    return err
-
-
-def check_multiplier_matrix(ctx: EvidenceContext) -> dict[str, float]:
-    """(5): the printed b_1..b_16 coefficients against the transposed Jacobian of (4)."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        err.add("(5)", s.where, multiplier_matrix(ctx.params, s.x)
-                - constraint_jacobian(ctx.params, s.x).T)
-    return err
-
-
-def check_programmed_angles(ctx: EvidenceContext) -> dict[str, float]:
-    """The programmed delta_i, phi_i against Pinocchio's IK; the printed delta_i's sign and their
-    effect on (4)."""
-    err = MaxErrors()
-    for s in ctx.samples:
-        for pr in (True, False):
-            ang = programmed_angles(ctx.params, s.x[L], printed=pr)
-            err.add(f"delta {_tag(pr)}", s.where, ang[:3] - s.x[:3])
-            if not pr:
-                err.add("phi corrected", s.where, ang[3:] - s.x[3:6])
-        printed_delta = programmed_angles(ctx.params, s.x[L], printed=True)[:3]
-        err.add("delta sign", s.where, printed_delta + s.x[:3])
-        xd = s.x.copy()
-        xd[:3] = printed_delta
-        err.add("delta in (4)", s.where, constraints(ctx.params, xd))
-    return err
-
-
-def check_phi_arguments(ctx: EvidenceContext) -> dict[str, float]:
-    """The printed phi_1, phi_2: by how much the arcsin argument exceeds 1 in magnitude, the
-    smallest excess over the samples (> 0: undefined at every sample)."""
-    out: dict[str, float] = {}
-    for s in ctx.samples:
-        args = programmed_angle_arguments(ctx.params, s.x[L], printed=True)[3:5]
-        excess = float(np.min(np.abs(args))) - 1.0
-        k = f"phi printed excess|{s.where}"
-        out[k] = min(out.get(k, math.inf), excess)
-    return out
-
-
-# ----------------------------------------------------------------------------------------------
-# (8)-(18): left-hand sides, forces, torques, constraint forces
-# ----------------------------------------------------------------------------------------------
-def check_equation_lhs(ctx: EvidenceContext) -> dict[str, float]:
-    """The rows (8)-(12), (14) against Pinocchio's rnea plus the rod friction on l_i."""
-    red = ctx.reduced
-    data = red.model.createData()
-    err = MaxErrors()
-    for s in ctx.samples:
-        tau = red.to_paper(pin.rnea(red.model, data, s.qr, s.vr, s.ar))
-        tau[L] += ctx.params.xi * s.w[L]
-        for pr in (True, False):
-            lhs = equation_lhs(ctx.params, s.x, s.w, s.acc, printed=pr)
-            for eq, sl in (("(8)", DEL), ("(9)", PHI), ("(10)", X), ("(11)", Y), ("(12)", Z),
-                           ("(14)", L)):
-                err.add(f"{eq} {_tag(pr)}", s.where, lhs[sl] - tau[sl])
-    return err
-
-
-def check_forces_reduced(ctx: EvidenceContext) -> dict[str, float]:
-    """F_1..3 of (16)-(18) against the reduced model, and the printed error without its
-    friction-term part."""
-    err = MaxErrors()
-    for pr in (True, False):
-        for s, r, idr in zip(ctx.samples, ctx.routes[(pr, "reduced")], ctx.reduced_dynamics,
-                             strict=True):
-            for i in range(3):
-                err.add(f"F{i + 1} {_tag(pr)}", s.where, r.F[i] - idr.F[i])
-            if not pr:
-                err.add("F corrected", s.where, r.F - idr.F)
-            if pr:
-                # the part of the printed error that is not the friction terms of (16)-(18):
-                # the missing l_i' of (8), (9) (and (11)) acting through lambda
-                fric = ctx.params.xi * s.w[L] * np.array([-2.0, 0.0, -1.0])
-                err.add("F printed non-friction", s.where, r.F - idr.F - fric)
-    return err
-
-
-def check_force_formulas(ctx: EvidenceContext) -> dict[str, float]:
-    """Each of (16)-(18) on its own: the printed formula with the exact state and the multipliers
-    of the corrected route (which reproduce Pinocchio's J^T lambda) against the reduced model."""
-    err = MaxErrors()
-    for s, r, idr in zip(ctx.samples, ctx.routes[(False, "reduced")], ctx.reduced_dynamics,
-                         strict=True):
-        F = actuator_forces(ctx.params, s.x, s.w, s.acc, r.lambda_, printed=True)
-        for i in range(3):
-            err.add(f"F{i + 1} formula printed", s.where, F[i] - idr.F[i])
-    return err
-
-
-def check_forces_full(ctx: EvidenceContext) -> dict[str, float]:
-    """F of the full route against the full model; the reduced corrected route against the full
-    model (the paper's simplification lambda_10 = 0)."""
-    err = MaxErrors()
-    for pr in (True, False):
-        for s, rf, idf in zip(ctx.samples, ctx.routes[(pr, "full")], ctx.full_dynamics,
-                              strict=True):
-            err.add(f"F full {_tag(pr)}", s.where, rf.F - idf.F)
-    for s, r, idf in zip(ctx.samples, ctx.routes[(False, "reduced")], ctx.full_dynamics,
-                         strict=True):
-        err.add("simplification", s.where, r.F - idf.F)
-    return err
-
-
-def check_constraint_forces(ctx: EvidenceContext) -> dict[str, float]:
-    """J_f^T lambda of the route against Pinocchio's J^T lambda (reduced: its 12 coordinates;
-    full: all 16)."""
-    red, full = ctx.reduced, ctx.full
-    present = red.coords.present
-    err = MaxErrors()
-    for pr in (True, False):
-        for k, s in enumerate(ctx.samples):
-            gcf = red.to_paper(ctx.reduced_dynamics[k].generalized_constraint_force)
-            gcf_f = full.to_paper(ctx.full_dynamics[k].generalized_constraint_force)
-            r, rf = ctx.routes[(pr, "reduced")][k], ctx.routes[(pr, "full")][k]
-            err.add(f"gcf reduced {_tag(pr)}", s.where,
-                    (r.generalized_constraint_force - gcf)[present])
-            err.add(f"gcf full {_tag(pr)}", s.where, rf.generalized_constraint_force - gcf_f)
-    return err
-
-
-def check_servo_torques(ctx: EvidenceContext) -> dict[str, float]:
-    """(13): T_psi, T_alpha, T_beta of the full route against the full model."""
-    err = MaxErrors()
-    for pr in (True, False):
-        for s, rf, idf in zip(ctx.samples, ctx.routes[(pr, "full")], ctx.full_dynamics,
-                              strict=True):
-            for j, name in enumerate(("T_psi", "T_alpha", "T_beta")):
-                err.add(f"{name} {_tag(pr)}", s.where, rf.servo_torques[j] - idf.servo_torques[j])
-    return err
-
-
-_GRIPPER_NAMES = ("lambda_10", "T_psi", "T_alpha", "T_beta")
-
-
-def check_gripper_equations(ctx: EvidenceContext) -> dict[str, float]:
-    """(13) in both joint orders, gripper held (:attr:`EvidenceContext.gripper_samples`):
-    lambda_10 and the servo torques as printed and corrected against the rigid-body Lagrange
-    equations of the paper's order (:func:`tripod.paper.rigid_body.gripper_generalized_forces`)
-    and against Pinocchio's full model (the project's order); the rigid body of the project's
-    order against Pinocchio validates the rigid body."""
-    err = MaxErrors()
-    idx = {id(s): k for k, s in enumerate(ctx.samples)}
-    for s in ctx.gripper_samples:
-        idf = ctx.full_dynamics[idx[id(s)]]
-        pin_q = np.concatenate([[ctx.full.to_paper(idf.generalized_constraint_force)[G]],
-                                idf.servo_torques])
-        ref = {order: rigid_body.gripper_generalized_forces(ctx.params, s.x, s.w, s.acc,
-                                                            order=order)
-               for order in rigid_body.ORDERS}
-        printed = held_gripper_equations(ctx.params, s.x, s.w, s.acc, printed=True)
-        err.add("rigid body, project order", s.where, ref["project"] - pin_q)
-        err.add("lambda_10 printed, project order", s.where, printed[0] - pin_q[0])
-        err.add("lambda_10 corrected, project order", s.where,
-                held_gripper_equations(ctx.params, s.x, s.w, s.acc, printed=False)[0] - pin_q[0])
-        corrected = held_gripper_equations(ctx.params, s.x, s.w, s.acc, printed=False,
-                                           order="paper")
-        for j, name in enumerate(_GRIPPER_NAMES):
-            err.add(f"{name} printed, paper order", s.where, printed[j] - ref["paper"][j])
-            err.add(f"{name} corrected, paper order", s.where, corrected[j] - ref["paper"][j])
-    return err
-
-
-def check_cramer(ctx: EvidenceContext) -> dict[str, float]:
-    """(15): Cramer's rule and LU against the exact rational solution, normwise relative."""
-    err = MaxErrors()
-    for s, (lu, cr) in zip(ctx.samples, ctx.solver_errors, strict=True):
-        err.add("(15) LU", s.where, lu)
-        err.add("(15) Cramer", s.where, cr)
-    return err
-
-
-def check_peaks(ctx: EvidenceContext) -> dict[str, float]:
-    """The peak |F| of the reduced model and |T_psi| of the full model (not errors)."""
-    err = MaxErrors()
-    for s, idr, idf in zip(ctx.samples, ctx.reduced_dynamics, ctx.full_dynamics, strict=True):
-        err.add("peak F", s.where, idr.F)
-        err.add("peak T_psi", s.where, idf.servo_torques[0])
-    return err
-
-
-# ----------------------------------------------------------------------------------------------
-# (6), the reduced inertias, the potential energy
-# ----------------------------------------------------------------------------------------------
-def check_energies(ctx: EvidenceContext) -> dict[str, float]:
-    """(6) and P against the full model's energies (absolute and relative)."""
-    err = MaxErrors()
-    for q, v, x, w in ctx.energy_states:
-        T, V = ctx.full.energy(q, v)
-        for pr in (True, False):
-            Tp = kinetic_energy(ctx.params, x, w, printed=pr)
-            err.add(f"(6) {_tag(pr)}", "rand", Tp - T)
-            err.add(f"(6) rel {_tag(pr)}", "rand", (Tp - T) / T)
-            err.add(f"P {_tag(pr)}", "rand", potential_energy(ctx.params, x, printed=pr) - V)
-    return err
-
-
-#: The mass-matrix entries of the three link-7/payload coefficients of (6) that are wrong in
-#: every joint order: (gamma, gamma), (gamma, psi), (gamma, alpha) and their transposes.
-BETA_TERMS = np.zeros((16, 16), dtype=bool)
-BETA_TERMS[G, [G, PSI, AL]] = BETA_TERMS[[G, PSI, AL], G] = True
-
-
-def check_mass_matrix(ctx: EvidenceContext) -> dict[str, float]:
-    """The mass matrix of (6) and the reduced inertias against Pinocchio's mass matrix (the
-    project's order); the printed entries split into the three link-7/payload coefficients
-    (:data:`BETA_TERMS`) and the rest."""
-    err = MaxErrors()
-    for (_, _, x, _), Mpin in zip(ctx.energy_states, ctx.pinocchio_mass_matrices, strict=True):
-        for pr in (True, False):
-            dM = mass_matrix(ctx.params, x, printed=pr) - Mpin
-            err.add(f"M {_tag(pr)}", "rand", dM)
-            if pr:
-                err.add("(6) project other", "rand", dM[~BETA_TERMS])
-                err.add("(6) project beta", "rand", dM[BETA_TERMS])
-            ri = reduced_inertias(ctx.params, x, printed=pr)
-            for name, i in (("I_gamma", G), ("I_alpha", AL), ("I_psi", PSI), ("I_beta", BE)):
-                err.add(f"{name} {_tag(pr)}", "rand", ri[name] - Mpin[i, i])
-    return err
-
-
-def check_joint_order(ctx: EvidenceContext) -> dict[str, float]:
-    """The printed (6), its reduced inertias and P against the rigid-body model in the paper's
-    joint order (:mod:`tripod.paper.rigid_body`, anisotropic inertias, random gripper angles):
-    the three link-7/payload coefficients, all other entries, and beta = 0; and
-    :func:`tripod.paper.energy.kinetic_energy_paper_order` (corrected) against the same."""
-    err = MaxErrors()
-    for ig, x, _ in ctx.anisotropic_states:
-        Mref = rigid_body.mass_matrix(ctx.params, x, order="paper", inertias=ig)
-        dM = mass_matrix(ctx.params, x, printed=True, inertias=ig) - Mref
-        err.add("(6) order other", "rand", dM[~BETA_TERMS])
-        err.add("(6) order beta", "rand", dM[BETA_TERMS])
-        err.add("(6) order corrected", "rand", mass_matrix(
-            ctx.params, x, printed=False, convention="paper-order", inertias=ig) - Mref)
-        ri = reduced_inertias(ctx.params, x, printed=True, inertias=ig)
-        for name, i in (("I_gamma", G), ("I_alpha", AL), ("I_psi", PSI), ("I_beta", BE)):
-            err.add(f"{name} order", "rand", ri[name] - Mref[i, i])
-        x0 = x.copy()
-        x0[BE] = 0.0
-        err.add("(6) order beta=0", "rand", mass_matrix(ctx.params, x0, printed=True, inertias=ig)
-                - rigid_body.mass_matrix(ctx.params, x0, order="paper", inertias=ig))
-        err.add("P order", "rand", potential_energy(ctx.params, x, printed=True)
-                - rigid_body.potential_energy(ctx.params, x, order="paper"))
-    return err
-
-
-def check_beta_dependence(ctx: EvidenceContext) -> dict[str, float]:
-    """dT/dbeta of (6), printed and corrected, by central differences (step 1e-6): it must be 0
-    with the isotropic link 7 and payload."""
-    hb = 1e-6
-    e = np.zeros(16)
-    e[BE] = hb
-    err = MaxErrors()
-    for _, x, v in ctx.anisotropic_states:
-        for pr in (True, False):
-            err.add(f"(6) dT/dbeta {_tag(pr)}", "rand",
-                    (kinetic_energy(ctx.params, x + e, v, printed=pr)
-                     - kinetic_energy(ctx.params, x - e, v, printed=pr)) / (2 * hb))
-    return err
-
-
-# ----------------------------------------------------------------------------------------------
-# (7), (19)-(21)
-# ----------------------------------------------------------------------------------------------
-def check_packaging_path(ctx: EvidenceContext) -> dict[str, float]:
-    """(7) against the project's :class:`tripod.trajectories.PackagingParabola`."""
-    P7, dP7, ddP7 = packaging_path(ctx.params, ctx.t)
-    err = MaxErrors()
-    for k, s in enumerate(ctx.move_samples):
-        err.add("(7)", "move", np.concatenate([P7[k] - s.p, dP7[k] - s.dp, ddP7[k] - s.ddp]))
-    return err
-
-
-#: Time step of the central differences of the time-law check (7), s: the second difference's
-#: cancellation eps |p| / h^2 ~ 2e-8 m/s^2 dominates its truncation h^2 |d^4 p/dt^4| / 12 ~ 1e-9.
-TIME_STEP = 1e-4
-
-
-def check_time_law(ctx: EvidenceContext) -> dict[str, float]:
-    """(7) against what defines it, independently of any other reading of it: the paper's end
-    points of M at t = 0 and t = tau (``Parameters`` x0, y0, z0, xk, zk, source ``paper``), rest
-    and zero acceleration at both ends, and its stated derivatives against central differences
-    of its positions (step :data:`TIME_STEP`)."""
-    p = ctx.params
-    P, dP, ddP = packaging_path(p, [0.0, p.tau])
-    err = MaxErrors()
-    err.add("(7) boundary", "move", np.concatenate([P[0] - [p.x0, p.y0, p.z0],
-                                                    P[1] - [p.xk, p.y0, p.zk]]))
-    err.add("(7) end rates", "move", np.concatenate([dP.ravel(), ddP.ravel()]))
-    h = TIME_STEP
-    t = ctx.t[1:-1]
-    Pt, dPt, ddPt = packaging_path(p, t)
-    Pp, Pm = packaging_path(p, t + h)[0], packaging_path(p, t - h)[0]
-    err.add("(7) derivatives", "move", np.concatenate([((Pp - Pm) / (2 * h) - dPt).ravel(),
-                                                       ((Pp - 2 * Pt + Pm) / h**2 - ddPt).ravel()]))
-    return err
-
-
-def check_compensating_law(ctx: EvidenceContext) -> dict[str, float]:
-    """(19)-(20): a 1 mm deviation under (20) on a perfect plant (RK4, 0.1 ms, 0.5 s) against the
-    solution (1 + w t) e^(-w t) of (19)."""
-    params = ctx.params
-    dt = 1e-4
-    tt = np.arange(0.0, 0.5 + dt / 2, dt)
-
-    def rhs(yy):  # perfect plant l'' = (20) with l_pr = 0, deviation = -l
-        return np.array([yy[1], commanded_accelerations(params, 0.0, 0.0, 0.0, yy[0], yy[1])])
-
-    y = np.array([-1e-3, 0.0])
-    dev = []
-    for _ in tt:
-        dev.append(-y[0])
-        k1 = rhs(y)
-        k2 = rhs(y + dt / 2 * k1)
-        k3 = rhs(y + dt / 2 * k2)
-        k4 = rhs(y + dt * k3)
-        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    w0 = math.sqrt(params.b2)
-    err = MaxErrors()
-    err.add("(19)-(20)", "move", np.array(dev) - 1e-3 * (1 + w0 * tt) * np.exp(-w0 * tt))
-    return err
-
-
-def _pinocchio_voltages(ctx: EvidenceContext) -> np.ndarray:
-    """(21) with the reduced model's forces and rod speeds along the move, (N, 3) V."""
-    md = ctx.move_dynamics
-    return voltages(ctx.params, md.F, md.ldot)
-
-
-def check_voltages(ctx: EvidenceContext) -> dict[str, float]:
-    """(21) of the paper's route along the move against (21) with Pinocchio's forces."""
-    u_pin = _pinocchio_voltages(ctx)
-    err = MaxErrors()
-    for pr in (True, False):
-        err.add(f"(21) {_tag(pr)}", "move", ctx.paper_moves[pr]["u"] - u_pin)
-    return err
 
 
 #: The checks, by name: each takes an :class:`EvidenceContext` and returns
