@@ -37,6 +37,7 @@ __all__ = [
     "ControllerPolicy",
     "LearnedPolicy",
     "CHECKPOINTS",
+    "checkpoint_files",
     "PolicyController",
     "baseline_policies",
     "score_policy",
@@ -225,21 +226,27 @@ _V1_POLICY_KWARGS = ("action_mode", "control_dt", "physics_dt", "residual_scale"
 CHECKPOINTS = ("final", "best")
 
 
-def _checkpoint_files(run_dir: Path, checkpoint: str) -> tuple[Path, Path]:
-    """The model and VecNormalize files of ``checkpoint`` in a run folder."""
+def checkpoint_files(run_dir: str | Path, checkpoint: str = "final") -> tuple[Path, Path]:
+    """The model and VecNormalize files of ``checkpoint`` in a run folder (the VecNormalize file
+    need not exist): ``"final"``, ``model.zip`` and ``vecnormalize.pkl`` (the best model's files
+    when the run has no final model); ``"best"``, ``best_model.zip`` and
+    ``best_vecnormalize.pkl`` (``vecnormalize.pkl`` when the run saved no best statistics).
+
+    Raises:
+        ValueError: unknown ``checkpoint``.
+        FileNotFoundError: ``checkpoint="best"`` and the run has no ``best_model.zip``.
+    """
     if checkpoint not in CHECKPOINTS:
         raise ValueError(f"checkpoint must be one of {CHECKPOINTS}, got {checkpoint!r}")
+    run_dir = Path(run_dir)
     final, best = run_dir / "model.zip", run_dir / "best_model.zip"
-    if checkpoint == "best":
-        if not best.exists():
-            raise FileNotFoundError(f"{run_dir} has no best_model.zip (trained without "
-                                    f"--eval-freq?); use checkpoint='final'")
-        vn = run_dir / "best_vecnormalize.pkl"
-        return best, vn if vn.exists() else run_dir / "vecnormalize.pkl"
-    if not final.exists() and best.exists():  # an interrupted run keeps only its best model
-        return best, run_dir / "best_vecnormalize.pkl" if (
-            run_dir / "best_vecnormalize.pkl").exists() else run_dir / "vecnormalize.pkl"
-    return final, run_dir / "vecnormalize.pkl"
+    if checkpoint == "best" and not best.exists():
+        raise FileNotFoundError(f"{run_dir} has no best_model.zip (trained without "
+                                f"--eval-freq?); use checkpoint='final'")
+    if checkpoint == "final" and (final.exists() or not best.exists()):
+        return final, run_dir / "vecnormalize.pkl"
+    vn = run_dir / "best_vecnormalize.pkl"
+    return best, vn if vn.exists() else run_dir / "vecnormalize.pkl"
 
 
 def LearnedPolicy(run_dir: str | Path, name: str | None = None, *,
@@ -261,7 +268,7 @@ def LearnedPolicy(run_dir: str | Path, name: str | None = None, *,
         FileNotFoundError: ``checkpoint="best"`` and the run has no ``best_model.zip``.
     """
     run_dir = Path(run_dir)
-    model_path, vn = _checkpoint_files(run_dir, checkpoint)
+    model_path, vn = checkpoint_files(run_dir, checkpoint)
     with open(run_dir / "config.yml") as f:
         config = yaml.safe_load(f)
     algo = algo_class(config["algo"])

@@ -32,7 +32,8 @@ import yaml
 
 from agents import PRETRAINED_DIR
 from agents.evaluate import evaluate
-from agents.runs import load_config
+from agents.policies import checkpoint_files
+from agents.runs import load_config, load_evaluations
 
 __all__ = ["candidates", "select", "ship", "main"]
 
@@ -61,17 +62,13 @@ def candidates(runs: list[Path]) -> list[dict[str, Any]]:
     out = []
     for run in runs:
         run = Path(run)
-        for f in ("evaluations.npz", "best_model.zip", "config.yml"):
-            if not (run / f).exists():
-                raise FileNotFoundError(f"{run} has no {f} (train with --eval-freq)")
-        with np.load(run / "evaluations.npz") as d:
-            returns = d["results"].mean(axis=1)
-            k = int(np.argmax(returns))
-            rms = (float(d["tracking_rms_mm"][k].mean()) if "tracking_rms_mm" in d.files
-                   else float("nan"))
-            out.append({"run": str(run), "seed": _seed(run),
-                        "best_return": float(returns[k]), "best_step": int(d["timesteps"][k]),
-                        "best_rms_mm": rms})
+        d = load_evaluations(run)
+        checkpoint_files(run, "best")                   # raises without best_model.zip
+        returns = d["results"].mean(axis=1)
+        k = int(np.argmax(returns))
+        rms = float(d["tracking_rms_mm"][k].mean()) if "tracking_rms_mm" in d else float("nan")
+        out.append({"run": str(run), "seed": _seed(run), "best_return": float(returns[k]),
+                    "best_step": int(d["timesteps"][k]), "best_rms_mm": rms})
     return out
 
 
@@ -100,10 +97,8 @@ def ship(runs: list[Path], name: str, dest: Path = PRETRAINED_DIR, *, progress: 
     for f in _RECORDS:
         if (src / f).exists():
             shutil.copy2(src / f, out / f)
-    shutil.copy2(src / "best_model.zip", out / "model.zip")
-    vn = src / "best_vecnormalize.pkl"
-    if not vn.exists():
-        vn = src / "vecnormalize.pkl"
+    model, vn = checkpoint_files(src, "best")
+    shutil.copy2(model, out / "model.zip")
     if vn.exists():
         shutil.copy2(vn, out / "vecnormalize.pkl")
     (out / "selection.json").write_text(json.dumps(
