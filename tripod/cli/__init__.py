@@ -88,7 +88,7 @@ from tripod.cli.time_reports import (  # noqa: F401
     largest_margin,
     motion_rows,
 )
-from tripod.exceptions import TripodError
+from tripod.exceptions import NonFiniteInputError, ParameterError, TripodError
 
 # The subcommands look forces_along_move, make_figures, make_time_optimal_figures and _closed_loop
 # up here, on the package, at call time: replacing one of them on tripod.cli (as the tests do)
@@ -127,6 +127,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return args.func(args)
+    except (ParameterError, NonFiniteInputError) as exc:
+        # a bad argument the library refused: exit 2 for subcommands that set bad_input_exit
+        print(f"tripod {args.command}: error: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return getattr(args, "bad_input_exit", 1)
     except (TripodError, ImportError) as exc:
         print(f"tripod {args.command}: error: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1

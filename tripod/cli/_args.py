@@ -1,9 +1,12 @@
-"""The argparse types and choices shared by the subcommands of ``tripod`` (:mod:`tripod.cli`)."""
+"""The argparse types and choices, and the output helper, shared by the subcommands of ``tripod``
+(:mod:`tripod.cli`)."""
 
 from __future__ import annotations
 
 import argparse
 import math
+import sys
+from pathlib import Path
 
 from tripod.parameters import PARAMETER_INFO
 
@@ -50,3 +53,10 @@ def _real_arg(text: str) -> float:
         return float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+
+
+def _print_written(paths: list[Path], out_dir: Path | str) -> None:
+    """The written files on stdout, one per line, and their count on stderr."""
+    for path in paths:
+        print(path)
+    print(f"{len(paths)} figure(s) written to {out_dir}", file=sys.stderr)

@@ -4,10 +4,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from tripod.benchmarking import CONTROLLERS, markdown_table
+from tripod.cli._args import _print_written
 
 
 def _cmd_control(args: argparse.Namespace) -> int:
@@ -16,9 +16,7 @@ def _cmd_control(args: argparse.Namespace) -> int:
 
     paths, rows = control_demo(Path(args.out), args.controllers)
     print(markdown_table(rows))
-    for path in paths:
-        print(path)
-    print(f"{len(paths)} figure(s) written to {args.out}", file=sys.stderr)
+    _print_written(paths, args.out)
     return 0
 
 

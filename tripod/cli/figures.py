@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 import tripod.cli as _cli  # the package: make_figures and make_time_optimal_figures are looked up there
+from tripod.cli._args import _print_written
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
@@ -14,9 +14,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = _cli.make_figures(out_dir)
     paths += _cli.make_time_optimal_figures(out_dir)
-    for path in paths:
-        print(path)
-    print(f"{len(paths)} figure(s) written to {out_dir}", file=sys.stderr)
+    _print_written(paths, out_dir)
     return 0
 
 

@@ -7,7 +7,6 @@ import sys
 from pathlib import Path
 
 from tripod.cli._args import _real_arg
-from tripod.exceptions import NonFiniteInputError, ParameterError
 from tripod.model.mjcf import INTEGRATORS as MJCF_INTEGRATORS
 from tripod.model.mjcf import SERVO_MODES, mjcf_text
 from tripod.model.robot import Tripod
@@ -34,13 +33,10 @@ def export_mjcf_text(payload_mass: float | None = None, friction_scale: float = 
 
 
 def _cmd_export_mjcf(args: argparse.Namespace) -> int:
-    try:
-        text = export_mjcf_text(args.payload_mass, args.friction_scale, solref=args.solref,
-                                solimp=args.solimp, timestep=args.timestep,
-                                integrator=args.integrator, servos=args.servos)
-    except (ParameterError, NonFiniteInputError) as exc:  # bad arguments: exit 2
-        print(f"tripod export-mjcf: error: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 2
+    # a ParameterError or NonFiniteInputError exits 2 (bad_input_exit, tripod.cli.main)
+    text = export_mjcf_text(args.payload_mass, args.friction_scale, solref=args.solref,
+                            solimp=args.solimp, timestep=args.timestep,
+                            integrator=args.integrator, servos=args.servos)
     out = Path(args.out)
     if out.is_dir():
         print(f"tripod export-mjcf: error: --out {str(out)!r} is a directory, expected a file "
@@ -80,4 +76,4 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--servos", choices=SERVO_MODES, default="position",
                    help="position: the servo loop's linear range as a position actuator, the "
                    "control the target angle; motor: torque = control (default: %(default)s)")
-    p.set_defaults(func=_cmd_export_mjcf)
+    p.set_defaults(func=_cmd_export_mjcf, bad_input_exit=2)

@@ -5,13 +5,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
-import sys
 from typing import Any
 
 import numpy as np
 
 from tripod.benchmarking import CONTROLLERS, motions
+from tripod.benchmarking.tables import json_safe
 from tripod.cli._args import MODELS, _real_arg, _samples_arg
 from tripod.cli.time_reports import (
     CLOSED_LOOP_CONTROLLERS,
@@ -21,7 +20,7 @@ from tripod.cli.time_reports import (
     _motion,
     _report,
 )
-from tripod.exceptions import NonFiniteInputError, ParameterError
+from tripod.exceptions import ParameterError
 from tripod.model.robot import Tripod
 from tripod.parameters import Parameters
 from tripod.trajectories import inverse_dynamics_along, optimize_time
@@ -113,30 +112,15 @@ def _optimize_time_table(obj: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _finite_or_none(obj: Any) -> Any:
-    """``obj`` with every NaN or infinite float (the scores of a failed episode) as ``None``, for
-    strict JSON."""
-    if isinstance(obj, dict):
-        return {k: _finite_or_none(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_finite_or_none(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
 def _cmd_optimize_time(args: argparse.Namespace) -> int:
-    try:
-        if args.report is None:
-            obj = compute_time_optimal(args.model, args.margin, args.samples, args.motion, args.route,
-                                args.grid, args.window, args.lift)
-            text = json.dumps(obj, allow_nan=False) if args.json else _optimize_time_table(obj)
-        else:
-            rows, table = _report(args)
-            text = json.dumps(_finite_or_none(rows), allow_nan=False) if args.json else table
-    except (ParameterError, NonFiniteInputError) as exc:  # bad arguments: exit 2
-        print(f"tripod optimize-time: error: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return 2
+    # a ParameterError or NonFiniteInputError exits 2 (bad_input_exit, tripod.cli.main)
+    if args.report is None:
+        obj = compute_time_optimal(args.model, args.margin, args.samples, args.motion, args.route,
+                                   args.grid, args.window, args.lift)
+        text = json.dumps(obj, allow_nan=False) if args.json else _optimize_time_table(obj)
+    else:
+        rows, table = _report(args)
+        text = json.dumps(json_safe(rows), allow_nan=False) if args.json else table
     print(text)
     return 0
 
@@ -180,4 +164,4 @@ def register(sub: argparse._SubParsersAction) -> None:
                    default=list(CLOSED_LOOP_CONTROLLERS), metavar="NAME",
                    help=f"--report closed-loop: a subset of {', '.join(CONTROLLERS)} "
                    "(default: %(default)s)")
-    p.set_defaults(func=_cmd_optimize_time)
+    p.set_defaults(func=_cmd_optimize_time, bad_input_exit=2)
