@@ -48,7 +48,7 @@ def test_ik_angles_place_rod_ends_at_M(p):
     section 1."""
     delta, phi, l = kin.inverse_kinematics_point(P, p)
     for i in range(3):
-        R = kin._rx(phi[i]) @ kin._ry(delta[i])
+        R = kin.rot_x(phi[i]) @ kin.rot_y(delta[i])
         end = kin.base_points(P)[i] + l[i] * R[:, 2]
         assert np.max(np.abs(end - p)) < 1e-12
 

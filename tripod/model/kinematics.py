@@ -35,6 +35,9 @@ from tripod.parameters import Parameters
 
 __all__ = [
     "LegState",
+    "rot_x",
+    "rot_y",
+    "rot_z",
     "as_finite_vector",
     "base_points",
     "leg_lengths",
@@ -503,17 +506,20 @@ def gripper_axis_scalar(theta: float, alpha: float) -> tuple[float, float, float
     return float(np.sin(theta) * ca), float(-np.sin(alpha)), float(np.cos(theta) * ca)
 
 
-def _rx(a: float) -> np.ndarray:
+def rot_x(a: float) -> np.ndarray:
+    """Rotation matrix about x by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def _ry(a: float) -> np.ndarray:
+def rot_y(a: float) -> np.ndarray:
+    """Rotation matrix about y by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
 
 
-def _rz(a: float) -> np.ndarray:
+def rot_z(a: float) -> np.ndarray:
+    """Rotation matrix about z by ``a`` rad."""
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
@@ -521,4 +527,4 @@ def _rz(a: float) -> np.ndarray:
 def gripper_rotation(gamma: float, psi: float, alpha: float, beta: float) -> np.ndarray:
     """World orientation of link 7: Ry(gamma) Ry(psi) Rx(alpha) Rz(beta); column 3 is the
     gripper axis (pointing down, +z, at psi = -gamma, alpha = beta = 0)."""
-    return _ry(gamma) @ _ry(psi) @ _rx(alpha) @ _rz(beta)
+    return rot_y(gamma) @ rot_y(psi) @ rot_x(alpha) @ rot_z(beta)

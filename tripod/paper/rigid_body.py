@@ -27,13 +27,12 @@ l_cw below M; link 5's is at M.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from tripod.model.kinematics import as_finite_vector
+from tripod.model.kinematics import as_finite_vector, rot_x, rot_y, rot_z
 from tripod.paper._index import AL, BE, DEL, PHI, PSI, G, L
 from tripod.paper.energy import gripper_inertias, polarized_matrix
 from tripod.parameters import Parameters
@@ -58,21 +57,6 @@ GRIPPER_ROWS = (G, PSI, AL, BE)
 _EX, _EY, _EZ = np.eye(3)
 
 
-def _rx(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-
-
-def _ry(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-
-
-def _rz(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
 def _check_order(order: str) -> None:
     if order not in ORDERS:
         raise ValueError(f"order must be one of {ORDERS}, got {order!r}")
@@ -83,24 +67,24 @@ def _gripper_bodies(q: np.ndarray, v: np.ndarray, order: str, ig: dict[str, floa
     body axes) each, and link 6's angular velocity and the gripper axis."""
     g, psi, al, be = q[G], q[PSI], q[AL], q[BE]
     dg, dps, dal, dbe = v[G], v[PSI], v[AL], v[BE]
-    R4 = _ry(g)
+    R4 = rot_y(g)
     w4 = dg * _EY
     if order == "project":
-        R5 = R4 @ _ry(psi)
+        R5 = R4 @ rot_y(psi)
         w5 = w4 + dps * (R4 @ _EY)
-        R6 = R5 @ _rx(al)
+        R6 = R5 @ rot_x(al)
         w6 = w5 + dal * (R5 @ _EX)
         i5 = (ig["I5x"], ig["I5y"], ig["I5z"])
         i6 = (ig["I6x"], ig["I6y"], ig["I6z"])
     else:
-        R5 = R4 @ _rx(al)
+        R5 = R4 @ rot_x(al)
         w5 = w4 + dal * (R4 @ _EX)
-        R6 = R5 @ _ry(psi)
+        R6 = R5 @ rot_y(psi)
         w6 = w5 + dps * (R5 @ _EY)
         i5 = (ig["I5z"], ig["I5x"], ig["I5y"])
         i6 = (ig["I6y"], ig["I6z"], ig["I6x"])
     axis = R6 @ _EZ
-    R7 = R6 @ _rz(be)
+    R7 = R6 @ rot_z(be)
     w7 = w6 + dbe * axis
     i7 = (ig["Ibx"], ig["Iby"], ig["Ibz"])
     return ((R5, w5, i5), (R6, w6, i6), (R7, w7, i7)), w6, axis
@@ -110,8 +94,8 @@ def gripper_axis(q: Any, *, order: str) -> np.ndarray:
     """The unit gripper axis (world frame) of paper coordinates ``q`` (16,) in joint ``order``."""
     _check_order(order)
     q = as_finite_vector(q, "q", 16)
-    first, second = (_ry(q[PSI]), _rx(q[AL])) if order == "project" else (_rx(q[AL]), _ry(q[PSI]))
-    return _ry(q[G]) @ first @ second @ _EZ
+    first, second = (rot_y(q[PSI]), rot_x(q[AL])) if order == "project" else (rot_x(q[AL]), rot_y(q[PSI]))
+    return rot_y(q[G]) @ first @ second @ _EZ
 
 
 def _legs_kinetic(params: Parameters, q: np.ndarray, v: np.ndarray) -> float:
@@ -120,8 +104,8 @@ def _legs_kinetic(params: Parameters, q: np.ndarray, v: np.ndarray) -> float:
     for i in range(3):
         d, ph, ll = q[DEL][i], q[PHI][i], q[L][i]
         dd, dph, dl = v[DEL][i], v[PHI][i], v[L][i]
-        R = _rx(ph) @ _ry(d)
-        w = dph * _EX + dd * (_rx(ph) @ _EY)
+        R = rot_x(ph) @ rot_y(d)
+        w = dph * _EX + dd * (rot_x(ph) @ _EY)
         wb = R.T @ w
         transverse = wb[0] ** 2 + wb[1] ** 2
         u = R @ _EZ
@@ -174,7 +158,7 @@ def potential_energy(params: Parameters, q: Any, *, order: str) -> float:
     q = as_finite_vector(q, "q", 16)
     g = params.g
     legs = sum((0.5 * params.m_housing * params.l0 + params.m_rod * (q[L][i] - 0.5 * params.l0))
-               * g * (_rx(q[PHI][i]) @ _ry(q[DEL][i]) @ _EZ)[2] for i in range(3))
+               * g * (rot_x(q[PHI][i]) @ rot_y(q[DEL][i]) @ _EZ)[2] for i in range(3))
     return -params.total_node_mass * g * q[8] + _gripper_potential(params, q, order) - legs
 
 
