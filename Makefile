@@ -9,9 +9,10 @@
 #   make tune          the classical gains on the training episodes (about 8 CPU-minutes)
 #   make tracking      the full tracking benchmark of docs/tracking.md (about 40 CPU-minutes)
 #   make train         the trainings of docs/rl.md's comparison: SAC and PPO, 5 seeds each
-#                      (Ray Tune sweeps v1_sac and v1_onpolicy, about 3 CPU-hours; runs/sweeps/)
-#   make train-more    the further sweeps of docs/rl.md (TQC, SAC on the paper's law; about 6
-#                      CPU-hours more)
+#                      (Ray Tune sweeps v1_sac and v1_onpolicy; 1 h 17 min and 14-33 min per PPO
+#                      run on the shared 2-core machine, docs/rl.md; runs/sweeps/)
+#   make train-more    the further sweeps of docs/rl.md: TQC (about 1.8x SAC's cost per step)
+#                      and SAC on the paper's law
 #   make compare       the comparison of docs/rl.md from the runs of `make train`
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
 #   make distclean     clean, and remove .venv
@@ -89,18 +90,20 @@ tracking: $(STAMP)
 		--extras-json docs/data/tracking_extras.json
 
 SWEEPS := v1_sac v1_onpolicy
-MORE_SWEEPS := v1_offpolicy v1_paper_base
-train: $(STAMP)
-	for s in $(SWEEPS); do \
+MORE_SWEEPS := v1_tqc v1_paper_base
+# The sweeps of $(1), one after the other, 2 trials at a time (2 cores).
+define run_sweeps
+	for s in $(1); do \
 		$(BIN)/python -m agents.sweep --config agents/sweeps/$$s.yml --max-concurrent 2 \
 			--cpus-per-trial 1 || exit 1; \
 	done
+endef
+
+train: $(STAMP)
+	$(call run_sweeps,$(SWEEPS))
 
 train-more: $(STAMP)
-	for s in $(MORE_SWEEPS); do \
-		$(BIN)/python -m agents.sweep --config agents/sweeps/$$s.yml --max-concurrent 2 \
-			--cpus-per-trial 1 || exit 1; \
-	done
+	$(call run_sweeps,$(MORE_SWEEPS))
 
 RUNS := runs/sweeps
 SAC_RUNS ?= $(RUNS)/v1_sac/runs/sac_seed*
