@@ -7,7 +7,7 @@
 #                      (benchmarks/tracking.py --quick --guard)
 #   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
 #   make tune          the classical gains on the training episodes (about 8 CPU-minutes)
-#   make tracking      the full tracking benchmark of docs/tracking.md (about 40 CPU-minutes)
+#   make tracking      the full tracking benchmark of docs/tracking.md (1204 episodes, 17 min on one core)
 #   make train         the trainings of docs/rl.md's comparison: SAC and PPO, 5 seeds each
 #                      (Ray Tune sweeps v1_sac and v1_onpolicy; 1 h 17 min and 14-33 min per PPO
 #                      run on the shared 2-core machine, docs/rl.md; runs/sweeps/)
