@@ -3,6 +3,8 @@
 <!-- z points down (gravity +z). Units: m, kg, kg m^2, N, N m, rad, m/s, rad/s. -->
 <robot name="tripod">
   <material name="base"><color rgba="0.35 0.35 0.4 1"/></material>
+  <material name="pivot"><color rgba="0.15 0.15 0.15 1"/></material>
+  <material name="marker"><color rgba="0.6 0.1 0.7 1"/></material>
   <material name="housing"><color rgba="0.2 0.4 0.8 1"/></material>
   <material name="rod"><color rgba="0.8 0.8 0.85 1"/></material>
   <material name="node"><color rgba="0.9 0.5 0.1 1"/></material>
@@ -10,10 +12,59 @@
   <material name="payload"><color rgba="0.7 0.2 0.2 1"/></material>
   <link name="base">
     <visual>
-      <origin xyz="0 0 -0.01" rpy="0 0 0"/>
-      <geometry><box size="0.7 0.7 0.02"/></geometry>
+      <origin xyz="0.15 0.15 0" rpy="0 1.5707963267948966 -0.7853981633974483"/>
+      <geometry><cylinder radius="0.015" length="0.4242640687119285"/></geometry>
       <material name="base"/>
     </visual>
+    <collision>
+      <origin xyz="0.15 0.15 0" rpy="0 1.5707963267948966 -0.7853981633974483"/>
+      <geometry><cylinder radius="0.015" length="0.4242640687119285"/></geometry>
+    </collision>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 3.141592653589793"/>
+      <geometry><cylinder radius="0.015" length="0.6"/></geometry>
+      <material name="base"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 1.5707963267948966 3.141592653589793"/>
+      <geometry><cylinder radius="0.015" length="0.6"/></geometry>
+    </collision>
+    <visual>
+      <origin xyz="-0.15 0.15 0" rpy="0 1.5707963267948966 0.7853981633974483"/>
+      <geometry><cylinder radius="0.015" length="0.4242640687119285"/></geometry>
+      <material name="base"/>
+    </visual>
+    <collision>
+      <origin xyz="-0.15 0.15 0" rpy="0 1.5707963267948966 0.7853981633974483"/>
+      <geometry><cylinder radius="0.015" length="0.4242640687119285"/></geometry>
+    </collision>
+    <visual>
+      <origin xyz="0 0.3 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+      <material name="pivot"/>
+    </visual>
+    <collision>
+      <origin xyz="0 0.3 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
+    <visual>
+      <origin xyz="0.3 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+      <material name="pivot"/>
+    </visual>
+    <collision>
+      <origin xyz="0.3 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
+    <visual>
+      <origin xyz="-0.3 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+      <material name="pivot"/>
+    </visual>
+    <collision>
+      <origin xyz="-0.3 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.035"/></geometry>
+    </collision>
   </link>
   <joint name="leg1_phi" type="revolute">
     <parent link="base"/>
@@ -23,6 +74,11 @@
     <limit lower="-1.0471975511965976" upper="1.0471975511965976" effort="0" velocity="0"/>
   </joint>
   <link name="leg1_cardan">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.05"/></geometry>
+      <material name="pivot"/>
+    </visual>
   </link>
   <joint name="leg1_delta" type="revolute">
     <parent link="leg1_cardan"/>
@@ -42,6 +98,10 @@
       <geometry><cylinder radius="0.04" length="0.85"/></geometry>
       <material name="housing"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="leg1_prismatic" type="prismatic">
     <parent link="leg1_housing"/>
@@ -62,6 +122,10 @@
       <geometry><cylinder radius="0.025" length="0.85"/></geometry>
       <material name="rod"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 -0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="leg2_phi" type="revolute">
     <parent link="base"/>
@@ -71,6 +135,11 @@
     <limit lower="-1.0471975511965976" upper="1.0471975511965976" effort="0" velocity="0"/>
   </joint>
   <link name="leg2_cardan">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.05"/></geometry>
+      <material name="pivot"/>
+    </visual>
   </link>
   <joint name="leg2_delta" type="revolute">
     <parent link="leg2_cardan"/>
@@ -90,6 +159,10 @@
       <geometry><cylinder radius="0.04" length="0.85"/></geometry>
       <material name="housing"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="leg2_prismatic" type="prismatic">
     <parent link="leg2_housing"/>
@@ -110,6 +183,10 @@
       <geometry><cylinder radius="0.025" length="0.85"/></geometry>
       <material name="rod"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 -0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="leg3_phi" type="revolute">
     <parent link="base"/>
@@ -119,6 +196,11 @@
     <limit lower="-1.0471975511965976" upper="1.0471975511965976" effort="0" velocity="0"/>
   </joint>
   <link name="leg3_cardan">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.05 0.05 0.05"/></geometry>
+      <material name="pivot"/>
+    </visual>
   </link>
   <joint name="leg3_delta" type="revolute">
     <parent link="leg3_cardan"/>
@@ -138,6 +220,10 @@
       <geometry><cylinder radius="0.04" length="0.85"/></geometry>
       <material name="housing"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="leg3_prismatic" type="prismatic">
     <parent link="leg3_housing"/>
@@ -158,6 +244,10 @@
       <geometry><cylinder radius="0.025" length="0.85"/></geometry>
       <material name="rod"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 -0.425" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.025" length="0.85"/></geometry>
+    </collision>
   </link>
   <joint name="node_x" type="prismatic">
     <parent link="base"/>
@@ -204,6 +294,10 @@
       <geometry><sphere radius="0.04"/></geometry>
       <material name="node"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.04"/></geometry>
+    </collision>
   </link>
   <joint name="gripper_psi" type="revolute">
     <parent link="node"/>
@@ -223,6 +317,10 @@
       <geometry><box size="0.06 0.03 0.03"/></geometry>
       <material name="gripper"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><box size="0.06 0.03 0.03"/></geometry>
+    </collision>
   </link>
   <joint name="gripper_alpha" type="revolute">
     <parent link="gripper_link5"/>
@@ -242,6 +340,10 @@
       <geometry><cylinder radius="0.02" length="0.1"/></geometry>
       <material name="gripper"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.05" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1"/></geometry>
+    </collision>
   </link>
   <joint name="gripper_beta" type="revolute">
     <parent link="gripper_link6"/>
@@ -261,6 +363,10 @@
       <geometry><box size="0.08 0.02 0.04"/></geometry>
       <material name="gripper"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.1" rpy="0 0 0"/>
+      <geometry><box size="0.08 0.02 0.04"/></geometry>
+    </collision>
   </link>
   <joint name="payload_joint" type="fixed">
     <parent link="gripper_link7"/>
@@ -278,6 +384,10 @@
       <geometry><box size="0.1 0.1 0.06"/></geometry>
       <material name="payload"/>
     </visual>
+    <collision>
+      <origin xyz="0 0 0.15" rpy="0 0 0"/>
+      <geometry><box size="0.1 0.1 0.06"/></geometry>
+    </collision>
   </link>
   <joint name="E_joint" type="fixed">
     <parent link="gripper_link7"/>
@@ -285,6 +395,11 @@
     <origin xyz="0 0 0.2" rpy="0 0 0"/>
   </joint>
   <link name="E">
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.015"/></geometry>
+      <material name="marker"/>
+    </visual>
   </link>
   <!-- Loop closures (tripod URDF extension of URDF+; see docs/architecture.md): the three rod ends meet at M (f1..f9 of (4)). -->
   <loop name="leg1_at_M" type="spherical">

@@ -96,3 +96,33 @@ def test_overridden_parameters_reach_the_urdf():
     chain = load_urdf(text, from_string=True)
     tip = chain.model.inertias[chain.model.getJointId("gripper_beta")]
     assert tip.mass == pytest.approx(0.2 + 4.5)
+
+
+def test_urdf_geometry_is_drawable_and_placed():
+    """Every moving body carries visual geometry of the real sizes, built by Pinocchio: the base
+    triangle's bars join A, B, C, the housings and rods are l0 long, E carries a marker."""
+    p = Parameters()
+    text = generate_urdf(p)
+    chain = load_urdf(text, from_string=True)
+    m = chain.model
+    visual = pin.buildGeomFromUrdfString(m, text, pin.VISUAL)
+    collision = pin.buildGeomFromUrdfString(m, text, pin.COLLISION)
+    parents = {m.frames[g.parentFrame].name for g in visual.geometryObjects}
+    expected = {"base", "node", "gripper_link5", "gripper_link6", "gripper_link7", "payload", "E"}
+    expected |= {f"leg{i}_{part}" for i in (1, 2, 3) for part in ("cardan", "housing", "rod")}
+    assert parents == expected
+    assert 0 < collision.ngeoms < visual.ngeoms  # the Cardan crosses and E: visual only
+    d, gd = m.createData(), visual.createData()
+    pin.forwardKinematics(m, d, pin.neutral(m))
+    pin.updateGeometryPlacements(m, d, visual, gd)
+    base = np.array(p.base_points)
+    bars = [k for k, g in enumerate(visual.geometryObjects)
+            if m.frames[g.parentFrame].name == "base" and type(g.geometry).__name__ == "Cylinder"]
+    assert len(bars) == 3
+    for n, k in enumerate(bars):  # a bar's end points (its axis is its local z)
+        g, M = visual.geometryObjects[k].geometry, gd.oMg[k]
+        ends = {tuple(np.round(M.act(np.array([0, 0, s * g.halfLength])), 12)) for s in (-1, 1)}
+        assert ends == {tuple(np.round(base[n], 12)), tuple(np.round(base[(n + 1) % 3], 12))}
+    for g in visual.geometryObjects:
+        if m.frames[g.parentFrame].name.endswith(("_housing", "_rod")):
+            assert 2 * g.geometry.halfLength == pytest.approx(p.l0)

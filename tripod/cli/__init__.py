@@ -15,6 +15,8 @@ Subcommands::
     tripod export-mjcf --out FILE [--payload-mass KG] [--friction-scale X]
                    [--solref TIMECONST DAMPRATIO] [--solimp DMIN DMAX WIDTH]
                    [--timestep SECONDS] [--integrator NAME] [--servos {position,motor}]
+    tripod view    [--point X Y Z | --lengths L1 L2 L3] [--gripper PSI ALPHA BETA]
+                   [--host HOST] [--port PORT] [--once]
 
 ``tripod forces`` samples the packaging move of ``docs/conventions.md`` section 4 (the paper's
 example: a parabola of M in the plane y = y0, gripper orientation fixed) at N equally spaced times from 0 to
@@ -54,6 +56,10 @@ linear range) or plain motors. ``--payload-mass`` and ``--friction-scale`` give 
 parameters as the benchmark's conditions do (:func:`tripod.sim.plant_parameters`; the servos stay
 tuned to the nominal robot, as in the plant). It prints the path written.
 
+``tripod view`` (work in progress, ``VIEWER_WIP.md``) serves the full tripod at one pose on
+Pinocchio's ``ViserVisualizer`` (the optional package ``viser``), prints the URL and runs until
+Ctrl-C (``--once``: exits after building the scene).
+
 Exit codes: 0 success (warnings included), 1 a model error (for example a point outside the
 workspace, or a missing optional module), 2 bad arguments (for ``optimize-time`` also a margin
 outside (0, 1] or NaN, for ``export-mjcf`` a payload, friction scale, solref, solimp or timestep
@@ -69,7 +75,7 @@ import sys
 from collections.abc import Sequence
 from importlib.metadata import version
 
-from tripod.cli import control, figures, forces, mjcf, optimize_time, params
+from tripod.cli import control, figures, forces, mjcf, optimize_time, params, view
 from tripod.cli._args import MAX_SAMPLES, MODELS  # noqa: F401
 from tripod.cli.forces import SERVO_NAMES, compute_forces, limit_violations  # noqa: F401
 from tripod.cli.mjcf import export_mjcf_text
@@ -116,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {_version()}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
-    for module in (forces, figures, params, control, optimize_time, mjcf):
+    for module in (forces, figures, params, control, optimize_time, mjcf, view):
         module.register(sub)
     return parser
 

@@ -13,6 +13,7 @@ inertias in kg m^2 (about the link's centre of mass, in the link frame, as URDF 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 
@@ -46,15 +47,43 @@ def _inertial(mass: float, com: tuple[float, float, float], ixx: float, iyy: flo
     )
 
 
-def _visual(geometry: str, xyz: tuple[float, float, float], material: str) -> str:
+def _shape(tag: str, geometry: str, xyz: tuple[float, float, float],
+           rpy: tuple[float, float, float], material: str | None) -> str:
+    mat = f'      <material name="{material}"/>\n' if material else ""
     return (
-        f'    <visual>\n      <origin xyz="{_v(*xyz)}" rpy="0 0 0"/>\n'
-        f"      <geometry>{geometry}</geometry>\n"
-        f'      <material name="{material}"/>\n    </visual>\n'
+        f'    <{tag}>\n      <origin xyz="{_v(*xyz)}" rpy="{_v(*rpy)}"/>\n'
+        f"      <geometry>{geometry}</geometry>\n{mat}    </{tag}>\n"
     )
 
 
+def _visual(geometry: str, xyz: tuple[float, float, float], material: str,
+            rpy: tuple[float, float, float] = (0.0, 0.0, 0.0), collision: bool = True) -> str:
+    """A ``<visual>`` element and, with ``collision``, a ``<collision>`` of the same primitive.
+
+    Geometry only: Pinocchio's model (masses, inertias, limits) never reads these elements, so
+    the dynamics do not depend on them.
+    """
+    out = _shape("visual", geometry, xyz, rpy, material)
+    if collision:
+        out += _shape("collision", geometry, xyz, rpy, None)
+    return out
+
+
+def _bar(p: tuple[float, float, float], q: tuple[float, float, float], radius: float,
+         material: str, collision: bool = True) -> str:
+    """A cylinder from ``p`` to ``q`` (both in the link frame, same z): origin and rpy."""
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    length = math.hypot(dx, dy)
+    mid = ((p[0] + q[0]) / 2, (p[1] + q[1]) / 2, (p[2] + q[2]) / 2)
+    # URDF rpy: R = Rz(yaw) Ry(pitch); Ry(pi/2) turns the cylinder's z axis onto x, Rz(yaw)
+    # turns x onto the edge direction.
+    rpy = (0.0, math.pi / 2, math.atan2(dy, dx))
+    return _visual(f'<cylinder radius="{_f(radius)}" length="{_f(length)}"/>', mid, material,
+                   rpy, collision)
+
+
 def _link(name: str, inertial: str = "", visual: str = "") -> str:
+    """A ``<link>``; ``visual`` holds its ``<visual>`` (and ``<collision>``) elements."""
     return f'  <link name="{name}">\n{inertial}{visual}  </link>\n'
 
 
@@ -98,19 +127,27 @@ def generate_urdf(params: Parameters | None = None, node_chain: str = "cartesian
            "<!-- z points down (gravity +z). Units: m, kg, kg m^2, N, N m, rad, m/s, rad/s. -->\n",
            '<robot name="tripod">\n',
            '  <material name="base"><color rgba="0.35 0.35 0.4 1"/></material>\n',
+           '  <material name="pivot"><color rgba="0.15 0.15 0.15 1"/></material>\n',
+           '  <material name="marker"><color rgba="0.6 0.1 0.7 1"/></material>\n',
            '  <material name="housing"><color rgba="0.2 0.4 0.8 1"/></material>\n',
            '  <material name="rod"><color rgba="0.8 0.8 0.85 1"/></material>\n',
            '  <material name="node"><color rgba="0.9 0.5 0.1 1"/></material>\n',
            '  <material name="gripper"><color rgba="0.2 0.7 0.3 1"/></material>\n',
            '  <material name="payload"><color rgba="0.7 0.2 0.2 1"/></material>\n']
-    span = 2 * max(p.OA, p.OB) + 0.1
-    out.append(_link("base", visual=_visual(f'<box size="{_v(span, span, 0.02)}"/>',
-                                            (0.0, 0.0, -0.01), "base")))
+    # Base: the triangle A-B-C as three bars in the plane z = 0 and a pivot block at each
+    # base point (the Cardan joints' fixed halves).
+    bp = p.base_points
+    base_geom = "".join(_bar(bp[k], bp[(k + 1) % 3], 0.015, "base") for k in range(3))
+    base_geom += "".join(_visual('<sphere radius="0.035"/>', b, "pivot") for b in bp)
+    out.append(_link("base", visual=base_geom))
     for i, base_point in enumerate(p.base_points, start=1):
         cl = p.cardan_limit
         out.append(_joint(f"leg{i}_phi", "revolute", "base", f"leg{i}_cardan", base_point,
                           (1.0, 0.0, 0.0), (-cl, cl, 0.0, 0.0)))
-        out.append(_link(f"leg{i}_cardan"))
+        # The Cardan cross: a small cube turning with phi (visual only).
+        out.append(_link(f"leg{i}_cardan",
+                         visual=_visual('<box size="0.05 0.05 0.05"/>', (0.0, 0.0, 0.0), "pivot",
+                                        collision=False)))
         out.append(_joint(f"leg{i}_delta", "revolute", f"leg{i}_cardan", f"leg{i}_housing",
                           axis=(0.0, 1.0, 0.0), limit=(-cl, cl, 0.0, 0.0)))
         ic = p.housing_central_inertia
@@ -178,7 +215,8 @@ def generate_urdf(params: Parameters | None = None, node_chain: str = "cartesian
     out.append(_link("payload", _inertial(p.m_w, (0.0, 0.0, p.l_cw), p.I_w, p.I_w, p.I_w),
                      _visual('<box size="0.1 0.1 0.06"/>', (0.0, 0.0, p.l_cw), "payload")))
     out.append(_joint("E_joint", "fixed", "gripper_link7", "E", xyz=(0.0, 0.0, p.l_E)))
-    out.append(_link("E"))
+    out.append(_link("E", visual=_visual('<sphere radius="0.015"/>', (0.0, 0.0, 0.0), "marker",
+                                         collision=False)))
     out.append("  <!-- Loop closures (tripod URDF extension of URDF+; see docs/architecture.md):"
                " the three rod ends meet at M (f1..f9 of (4)). -->\n")
     for i in (1, 2, 3):
