@@ -14,6 +14,8 @@
 #   make train-more    the further sweeps of docs/rl.md: TQC (about 1.8x SAC's cost per step)
 #                      and SAC on the paper's law
 #   make compare       the comparison of docs/rl.md from the runs of `make train`
+#   make viewer-shots  the viewer's browser tests, keeping their screenshots in docs/figures
+#                      (docs/viewer.md; needs Chromium: apt-get install chromium)
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
 #   make distclean     clean, and remove .venv
 
@@ -26,7 +28,7 @@ STAMP := $(VENV)/.installed
 TORCH_PIN ?= torch==2.13.0
 FIGURES_DIR ?= docs/figures
 
-.PHONY: tune tracking train train-more compare
+.PHONY: tune tracking train train-more compare viewer-shots
 .PHONY: all demo demo-forces demo-time-optimal demo-figures demo-control test lint pytest bench clean distclean \
 	venv params-md
 
@@ -37,7 +39,7 @@ venv: $(STAMP)
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/pip install $(TORCH_PIN)
-	$(BIN)/pip install -e '.[rl,dev,mujoco,sweep]'
+	$(BIN)/pip install -e '.[rl,dev,mujoco,sweep,viz]'
 	touch $@
 
 demo: demo-forces demo-time-optimal demo-figures demo-control
@@ -67,6 +69,9 @@ lint: $(STAMP)
 
 pytest: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+viewer-shots: $(STAMP)
+	TRIPOD_VIEWER_SHOTS=$(FIGURES_DIR) $(BIN)/python -m pytest -q tests/viz/test_browser.py
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/dynamics_speed.py

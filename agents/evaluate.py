@@ -14,6 +14,7 @@ validation`` scores the episodes that ``agents.train --eval-freq`` selects model
 Run folders are positional arguments or ``--runs DIR ...``, before or after the options: the
 values of ``--conditions`` that are not condition names are taken as run folders, so that
 ``--conditions nominal payload runs/sac_1`` scores ``runs/sac_1`` on two conditions.
+``--save-logs DIR`` writes every episode's simulation log to DIR, for ``tripod view --log``.
 
 Example:
     .venv/bin/python -m agents.evaluate agents/pretrained/sac_dob agents/pretrained/ppo_dob \\
@@ -125,6 +126,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="control periods of the baselines, s (10 ms: the env's; 1 ms: tracking.py's)")
     p.add_argument("--plant", choices=("compiled", "python"), default="compiled",
                    help="plant backend (default: compiled; python: the reference)")
+    p.add_argument("--save-logs", type=Path, default=None, metavar="DIR",
+                   help="write every episode's simulation log to DIR "
+                   "(<policy>_<condition>_<T>ms_ep<k>.npz; replay: tripod view --log)")
     p.add_argument("--json", type=Path, default=None, help="write the rows to this JSON file")
     p.add_argument("--markdown", action="store_true", help="print a markdown table")
     return p
@@ -133,8 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
 def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: int = 20,
              seed: int | None = None, baselines: bool = False,
              baseline_dts: tuple[float, ...] = (0.01, 0.001), progress: bool = True,
-             plant: str = "compiled", *, split: str | None = None, deterministic: bool = True
-             ) -> list[dict[str, Any]]:
+             plant: str = "compiled", *, split: str | None = None, deterministic: bool = True,
+             save_logs: Path | None = None) -> list[dict[str, Any]]:
     """The rows of the table: every policy on every condition.
 
     Args:
@@ -149,6 +153,7 @@ def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: in
         split: Episode set of ``tripod.benchmarking.episodes`` (``None`` with no seed: test).
         deterministic: Deterministic actions of the learned policies (else sampled, from torch's
             generator seeded with the benchmark seed before each row).
+        save_logs: Folder for every episode's simulation log (``tripod view --log``).
 
     Returns:
         The rows; each also has ``split`` (``None`` when a seed was given), ``benchmark_seed``,
@@ -167,7 +172,8 @@ def evaluate(runs: list[Path], conditions: list[str] | None = None, episodes: in
         for pol in policies:
             t0 = time.perf_counter()
             torch.manual_seed(bseed)
-            row, _ = score_policy(pol, cond, episodes, bseed, plant_kwargs={"backend": plant})
+            row, _ = score_policy(pol, cond, episodes, bseed, plant_kwargs={"backend": plant},
+                                  log_dir=save_logs)
             row.update(split=row_split, benchmark_seed=bseed,
                        deterministic=pol.meta.get("deterministic", True))
             row["eval_wall_clock_s"] = round(time.perf_counter() - t0, 2)
@@ -231,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
     runs = args.runs
     rows = evaluate(runs, args.conditions, args.episodes, args.seed, args.baselines,
                     tuple(args.baseline_dts), plant=args.plant, split=args.split,
-                    deterministic=args.deterministic)
+                    deterministic=args.deterministic, save_logs=args.save_logs)
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(rows, indent=1) + "\n")

@@ -28,7 +28,13 @@ import yaml
 
 from agents.runs import algo_class
 from envs.packaging import PackagingEnv
-from tripod.benchmarking import CONTROLLERS, episodes, make_controller, run_spec
+from tripod.benchmarking import (
+    CONTROLLERS,
+    episodes,
+    make_controller,
+    run_spec,
+    save_episode_log,
+)
 from tripod.benchmarking import aggregate as bench_aggregate
 from tripod.control import Command
 
@@ -322,7 +328,7 @@ def aggregate(name: str, condition: str, per_episode: Sequence[dict[str, Any]], 
 
 
 def score_policy(policy: Policy, condition: str, n_episodes: int = 20, seed: int = 0,
-                 *, plant_kwargs: dict[str, Any] | None = None
+                 *, plant_kwargs: dict[str, Any] | None = None, log_dir=None
                  ) -> tuple[dict[str, Any], list[dict[str, Any]]]:
     """Run ``policy`` on the episodes of ``condition`` (`docs/conventions.md` section 6) and score
     them.
@@ -336,13 +342,17 @@ def score_policy(policy: Policy, condition: str, n_episodes: int = 20, seed: int
         n_episodes: Episodes (the same specs for every policy, given the seed).
         seed: Seed of ``tripod.benchmarking.episodes``.
         plant_kwargs: Extra :class:`tripod.sim.Plant` arguments (``dt``, ...).
+        log_dir: Folder to save each episode's simulation log in
+            (``tripod.benchmarking.save_episode_log``; replayed by ``tripod view --log``).
 
     Returns:
         ``(row, per_episode_scores)``; see :func:`aggregate`.
     """
     per = []
-    for spec in episodes(condition, n_episodes, seed):
-        _, s = run_spec(spec, policy.make_controller(), control_dt=policy.control_dt,
-                        **(plant_kwargs or {}))
+    for k, spec in enumerate(episodes(condition, n_episodes, seed)):
+        log, s = run_spec(spec, policy.make_controller(), control_dt=policy.control_dt,
+                          **(plant_kwargs or {}))
+        if log_dir is not None:
+            save_episode_log(log, log_dir, policy.name, condition, k, spec, policy.control_dt)
         per.append(s)
     return aggregate(policy.name, condition, per, control_dt=policy.control_dt), per

@@ -55,15 +55,20 @@ _controllers: dict[str, Any] = {}  # per worker process: tables are tabulated on
 
 
 def _run_cell(controller: str, condition: str, specs: list[bm.EpisodeSpec], motion: str | None,
-              plant: str = "compiled", control_dt: float = 1e-3
+              plant: str = "compiled", control_dt: float = 1e-3, log_dir: str | None = None
               ) -> tuple[str, str, list[dict[str, Any]], float, str | None, float]:
-    """Run the episodes of one table cell on the ``plant`` backend; returns its scores and the
-    CPU time, s."""
+    """Run the episodes of one table cell on the ``plant`` backend (saving each log under
+    ``log_dir`` when given); returns its scores and the CPU time, s."""
     cpu0 = time.process_time()
     traj = bm.motions()[motion] if motion else PackagingParabola.from_params()
     ctrl = _controller_at(controller, control_dt)
-    scores = [bm.run_spec(spec, ctrl, traj, backend=plant, control_dt=control_dt)[1]
-              for spec in specs]
+    scores = []
+    for k, spec in enumerate(specs):
+        log, s = bm.run_spec(spec, ctrl, traj, backend=plant, control_dt=control_dt)
+        if log_dir is not None:
+            label = condition if motion is None else f"{condition}-{motion}"
+            bm.save_episode_log(log, log_dir, controller, label, k, spec, control_dt)
+        scores.append(s)
     return controller, condition, scores, time.process_time() - cpu0, motion, control_dt
 
 
@@ -84,12 +89,15 @@ def _controller_at(name: str, control_dt: float):
     return _controllers[key]
 
 
-def _run(cells, jobs: int, plant: str = "compiled"):
+def _run(cells, jobs: int, plant: str = "compiled", log_dir: str | None = None):
     """Run cells ``(controller, condition, specs, motion[, control_dt])``."""
+    def args(c):
+        return (*c[:4], plant, c[4] if len(c) > 4 else 1e-3, log_dir)
+
     if jobs <= 1:
-        return [_run_cell(*c[:4], plant, *c[4:]) for c in cells]
+        return [_run_cell(*args(c)) for c in cells]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(_run_cell, *c[:4], plant, *c[4:]) for c in cells]
+        futures = [pool.submit(_run_cell, *args(c)) for c in cells]
         return [f.result() for f in futures]
 
 
@@ -171,6 +179,9 @@ def _parser() -> argparse.ArgumentParser:
                         help="control periods, s (default 0.001; the full run 0.001 0.01)")
     parser.add_argument("--plant", choices=("compiled", "python"), default="compiled",
                         help="plant backend: the compiled one (default) or the Python reference")
+    parser.add_argument("--save-logs", metavar="DIR", default=None,
+                        help="write every episode's simulation log to DIR "
+                        "(<controller>_<condition>_<T>ms_ep<k>.npz; replay: tripod view --log)")
     parser.add_argument("--jobs", type=int, default=min(os.cpu_count() or 1, 8), metavar="N",
                         help="worker processes (default: the CPU count, at most 8)")
     return parser
@@ -269,7 +280,8 @@ def main(argv: list[str] | None = None) -> int:
     if not args.quick:
         cells += [(controller, "nominal", bm.episodes("nominal", 1, args.seed), motion)
                   for motion in bm.motions() for controller in bm.CONTROLLERS]
-    rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs, args.plant))
+    rows, motion_rows, cpu, n_episodes = _collect(_run(cells, args.jobs, args.plant,
+                                                       args.save_logs))
     mode = "quick" if args.quick else "full"
     seed = bm.SEEDS["test"] if args.seed is None else args.seed
     for dt in dts:

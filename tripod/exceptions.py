@@ -17,6 +17,7 @@ __all__ = [
     "LoopSpecificationError",
     "InconsistentMotionError",
     "PlantStoppedError",
+    "LogFormatError",
     "ActuatorLimitWarning",
     "NearSingularWarning",
 ]
@@ -83,6 +84,11 @@ class InconsistentMotionError(TripodError, ValueError):
 class PlantStoppedError(TripodError, RuntimeError):
     """:meth:`tripod.sim.Plant.step` was called after an event stopped the plant (call ``reset``
     first)."""
+
+
+class LogFormatError(TripodError, ValueError):
+    """A file given as a simulation log (:func:`tripod.sim.load_log`) is not one, or is of a
+    format version this release cannot read."""
 
 
 class ActuatorLimitWarning(UserWarning):

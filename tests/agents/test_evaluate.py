@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 import yaml
 from stable_baselines3 import SAC
@@ -21,7 +22,8 @@ from agents import PRETRAINED_DIR
 from agents.evaluate import benchmark_seed, evaluate, main, parse_args
 from agents.policies import LearnedPolicy, score_policy
 from envs.packaging import PackagingEnv
-from tripod.benchmarking import SEEDS
+from tripod.benchmarking import SEEDS, episodes
+from tripod.sim import load_log
 
 # Tolerance of the shipped rows. The stored rows were scored on the plant's KKT route; re-scored
 # on the polar route (the same physics, round-off apart) they agree to 4e-8 relative, since the
@@ -126,3 +128,19 @@ def test_evaluate_scores_the_split_and_the_action_mode(sac_run, tmp_path):
     assert sto["deterministic"] is False and sto["controller"] == "sac_tiny (stochastic)"
     assert det["deterministic"] is True and sto["rms_mm"] != det["rms_mm"]
     assert again["rms_mm"] == sto["rms_mm"]
+
+
+def test_save_logs_writes_one_replayable_log_per_episode(sac_run, tmp_path):
+    """--save-logs DIR writes each scored episode's simulation log, labelled with its episode
+    spec; the logs' RMS errors average to the row's (the row is computed from those runs)."""
+    out = tmp_path / "logs"
+    row = evaluate([sac_run], ["payload"], episodes=2, progress=False, save_logs=out)[0]
+    files = sorted(out.glob("*.npz"))
+    assert len(files) == 2 and files[0].name.endswith("_payload_10ms_ep00.npz")
+    logs = [load_log(f) for f in files]
+    assert np.mean([g.rms_error_mm for g in logs]) == pytest.approx(row["rms_mm"], rel=1e-12)
+    specs = episodes("payload", 2, SEEDS["test"])
+    for k, g in enumerate(logs):
+        assert g.meta["episode"] == k and g.meta["condition"] == "payload"
+        assert g.meta["payload_mass"] == specs[k].payload_mass
+        assert g.meta["controller_label"] == row["controller"]

@@ -34,3 +34,21 @@ def test_guard_passes_good_rows_and_flags_regressions():
     assert tracking.guard([])  # a missing row is not a pass
 
 
+
+
+def test_save_logs_writes_each_episode_of_a_cell(tmp_path):
+    """A cell run with a log folder writes one log per episode, whose RMS error of E is the
+    episode's score, labelled with the controller, condition, period and spec."""
+    from tripod.sim import load_log  # noqa: PLC0415
+
+    tracking = _tracking_module()
+    specs = bm.episodes("payload", 2, 0)
+    _, _, scores, _, _, _ = tracking._run_cell("pd", "payload", specs, None, "compiled", 0.01,
+                                               str(tmp_path))
+    files = sorted(tmp_path.glob("*.npz"))
+    assert [f.name for f in files] == ["pd_payload_10ms_ep00.npz", "pd_payload_10ms_ep01.npz"]
+    for k, f in enumerate(files):
+        log = load_log(f)
+        assert log.rms_error_mm == scores[k]["rms_mm"]
+        assert log.meta["payload_mass"] == specs[k].payload_mass
+        assert (log.meta["controller_label"], log.meta["control_dt"]) == ("pd", 0.01)

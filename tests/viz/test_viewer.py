@@ -1,5 +1,6 @@
-"""Smoke tests of :mod:`tripod.viz.viewer` (``tripod view``); skipped without viser. The
-real-browser test of issue 12 item 3 is not written yet (``VIEWER_WIP.md``)."""
+"""Tests of :mod:`tripod.viz.viewer` (``tripod view`` at a pose); skipped without viser. The
+pictures are checked in headless Chromium by ``test_browser.py``, the log replay by
+``test_replay.py``."""
 
 from __future__ import annotations
 

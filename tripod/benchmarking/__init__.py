@@ -46,6 +46,7 @@ from tripod.benchmarking.scoring import (
     aggregate,
     rms_matrix,
     run_spec,
+    save_episode_log,
     score,
 )
 from tripod.benchmarking.statistics import (
@@ -68,6 +69,7 @@ __all__ = [
     "CLASSICAL_FEEDBACK",
     "TUNED_GAINS_PATH",
     "ROW_KEYS",
+    "save_episode_log",
     "PAYLOAD_RANGE",
     "FRICTION_RANGE",
     "NOISE_STD",

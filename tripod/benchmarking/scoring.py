@@ -23,7 +23,7 @@ from tripod.sim import SimulationLog, run_episode
 from tripod.trajectories import PackagingParabola, Trajectory
 
 __all__ = ["ROW_KEYS", "GUARD_NOMINAL_RMS_MM", "DRIFT_BOUND_M", "run_spec", "score",
-           "aggregate", "rms_matrix"]
+           "aggregate", "rms_matrix", "save_episode_log"]
 
 #: Keys of every table row (JSON of ``benchmarks/tracking.py``).
 ROW_KEYS = ("controller", "condition", "control_dt", "episodes", "runs", "rms_mm", "rms_mm_iqm",
@@ -59,6 +59,24 @@ def run_spec(spec: EpisodeSpec, controller, trajectory: Trajectory | None = None
     except TripodError as exc:  # e.g. a NaN command: a failure of the controller
         return None, _failed_score(f"{type(exc).__name__}: {exc}")
     return log, score(log, plant.params)
+
+
+def save_episode_log(log: SimulationLog | None, log_dir, controller: str, condition: str,
+                     index: int, spec: EpisodeSpec, control_dt: float):
+    """Write the log of one benchmark episode as ``LOG_DIR/<controller>_<condition>_<T>ms_
+    ep<index>.npz`` (:meth:`SimulationLog.save`), labelled with the controller, condition,
+    episode index, control period (s) and the episode's spec (payload kg, friction factor,
+    noise m, seed); the path, or ``None`` when the episode could not start (no log)."""
+    from pathlib import Path  # noqa: PLC0415
+
+    if log is None:
+        return None
+    safe = "".join(c if c.isalnum() or c in "-._" else "-" for c in controller)
+    name = f"{safe}_{condition}_{control_dt * 1e3:g}ms_ep{index:02d}.npz"
+    return log.save(Path(log_dir) / name, controller_label=controller, condition=condition,
+                    episode=index, control_dt=control_dt, payload_mass=spec.payload_mass,
+                    friction_scale=spec.friction_scale, noise_std=spec.noise_std,
+                    spec_seed=spec.seed)
 
 
 def _failed_score(message: str) -> dict[str, Any]:

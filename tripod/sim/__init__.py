@@ -2,13 +2,15 @@
 
 :class:`Plant` is the full constrained tripod driven through its actuators;
 :func:`run_episode` runs a controller against it along a trajectory and returns a
-:class:`SimulationLog`.
+:class:`SimulationLog`, which :func:`save_log` writes to an ``.npz`` file and :func:`load_log`
+reads back (the input of ``tripod view --log``).
 """
 
 from tripod.sim.batch import BatchPlant, PlantRowFactory
 from tripod.sim.conditions import plant_parameters
-from tripod.sim.episode import SimulationLog, run_episode
+from tripod.sim.episode import SimulationLog, load_log, run_episode
 from tripod.sim.events import EVENT_KINDS, PlantEvent
+from tripod.sim.log_io import save_log
 from tripod.sim.plant import (
     BACKENDS,
     CONSTRAINT_EVENT_TOLERANCE,
@@ -29,6 +31,8 @@ __all__ = [
     "EVENT_KINDS",
     "SimulationLog",
     "run_episode",
+    "save_log",
+    "load_log",
     "INTEGRATORS",
     "STABILISATIONS",
     "DEFAULT_BAUMGARTE",

@@ -19,11 +19,12 @@ from tripod.control.base import Controller
 from tripod.exceptions import ParameterError, TripodError
 from tripod.model import kinematics as kin
 from tripod.sim.events import PlantEvent
+from tripod.sim.log_io import read_log_fields, save_log
 from tripod.sim.plant import Plant
 from tripod.trajectories import Trajectory
 from tripod.trajectories.reference import reference_samples
 
-__all__ = ["SimulationLog", "run_episode"]
+__all__ = ["SimulationLog", "run_episode", "load_log"]
 
 
 @dataclass(eq=False)
@@ -49,6 +50,8 @@ class SimulationLog:
         controller: ``repr`` of the controller.  trajectory: ``repr`` of the trajectory.
         plant: ``repr`` of the plant.  wall_time: Seconds of computing.
         duration: Programmed duration, s.
+        meta: Free-form labels (JSON-serialisable), kept by :meth:`save`: the benchmark and
+            ``agents.evaluate`` record the controller, condition, episode and seed there.
     """
 
     t: np.ndarray
@@ -76,6 +79,13 @@ class SimulationLog:
     plant: str = ""
     wall_time: float = 0.0
     duration: float = 0.0
+    meta: dict = field(default_factory=dict)
+
+    def save(self, path, **meta):
+        """Write the log to ``path`` (``.npz``; :func:`tripod.sim.save_log`), with ``meta``
+        entries merged over :attr:`meta`; the path written. ``tripod view --log PATH`` replays
+        it and :func:`load_log` reads it back."""
+        return save_log(self, path, meta=meta)
 
     @property
     def failed(self) -> bool:
@@ -96,6 +106,17 @@ class SimulationLog:
     def max_error_mm(self) -> float:
         """Largest |p_E - p_E_ref|, mm."""
         return float(1e3 * self.error_E.max())
+
+
+def load_log(path) -> SimulationLog:
+    """Read a log written by :meth:`SimulationLog.save` (:func:`tripod.sim.log_io.
+    read_log_fields`).
+
+    Raises:
+        FileNotFoundError: no such file.
+        LogFormatError: the file is not a tripod simulation log, or of a newer format version.
+    """
+    return SimulationLog(**read_log_fields(path))
 
 
 def run_episode(plant: Plant, controller: Controller, trajectory: Trajectory, *,
