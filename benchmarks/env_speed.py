@@ -17,8 +17,19 @@ Rows (``--json`` writes them as a list of dicts with the keys ``runner``, ``mode
 * ``plant`` and ``mujoco_same_mechanism``: physics steps per second of the tripod's compiled
   plant (one plant, and a batch on 2 threads) against MuJoCo stepping the same mechanism
   (:func:`tripod.model.mjcf.mjcf_text`: three ``connect`` equalities, RK4, 1 ms) with its
-  default ``solref`` and a stiff one (0.002 s), random voltages held 10 steps; the largest loop
-  gap |p_rod - p_M| over the run is printed beside each.
+  default ``solref`` and a stiff one (0.002 s), random voltages held 10 steps
+  (:func:`physics_speeds`: the four runners in alternating turns, as the single envs); the
+  largest loop gap |p_rod - p_M| over the run is printed beside each.
+
+  The timed loops carry no monitoring. Each runner's loop gap comes from a second, untimed run
+  that repeats the timed one call for call (:class:`PlantRun`, :class:`MujocoRun`: the same
+  seed, voltages, reset rule and number of calls, hence the same states; :func:`physics_speeds`
+  checks that it ends in the timed run's state) and measures the gap after every call. Inside
+  the timed loop the monitors would cost each engine microseconds of Python and numpy per call
+  (the plant: its row's arrays and a residual call; MuJoCo: three norms of site positions) that
+  are no engine's physics; they cannot be made exactly as cheap as each other (different
+  quantities, different calls), and a monitor cost on both pulls the ratio towards 1, so the
+  timing leaves them out.
 
 The machine's speed varies from run to run; read the ratios, measured side by side.
 """
@@ -53,7 +64,7 @@ except ImportError:
     mujoco = None
 
 __all__ = ["single_env_speed", "single_env_speeds", "vector_speed", "subproc_speed",
-           "plant_speed", "mujoco_speed", "main"]
+           "PlantRun", "MujocoRun", "physics_speeds", "main"]
 
 ENV_ID = "tripod/Packaging-v0"
 
@@ -155,54 +166,115 @@ def _loop_gap(q: np.ndarray, rows) -> float:
     return float(np.abs(phi[:9]).reshape(3, 3).max())
 
 
-def plant_speed(n_plants: int, threads: int, seconds: float) -> tuple[float, float]:
-    """(physics steps per second, largest loop gap m) of the compiled plant: ``n_plants``
-    plants, random voltages held for 10 steps of 1 ms (one control period per call)."""
-    venv = PackagingVectorEnv(n_plants, threads=threads, action_mode="voltage")
-    venv.reset(seed=0)
-    b = venv.plant
-    rng = np.random.default_rng(0)
-    gap = [0.0]
-    q0, v0 = b.q.copy(), b.v.copy()
+class PlantRun:
+    """The compiled plant's run of the ``plant`` rows: ``n_plants`` plants from the start of the
+    move, random voltages (seeded) held for 10 steps of 1 ms per call, one control period; a
+    plant at a rod's end-stop starts again. With ``monitor`` every call also measures the loop
+    gap of plant 0 (the largest so far in :attr:`gap`, m); without it, the call is the physics
+    and its bookkeeping only (the timed run)."""
 
-    def step():
-        b.step(rng.uniform(-10.0, 10.0, (n_plants, 3)), None, 10, check_stopped=False)
-        gap[0] = max(gap[0], _loop_gap(b.q[0], b.rows.__class__(
-            *(getattr(b.rows, f)[0] for f in b.rows.__dataclass_fields__))))
-        stopped = np.flatnonzero(b.event)
-        if stopped.size:  # a rod at its end-stop: start that plant again
-            b.reset(stopped, q0[stopped], v0[stopped])
+    def __init__(self, n_plants: int, threads: int, monitor: bool = False):
+        venv = PackagingVectorEnv(n_plants, threads=threads, action_mode="voltage")
+        venv.reset(seed=0)
+        self.plant, self.n = venv.plant, n_plants
+        self.steps_per_call = 10 * n_plants   # physics steps of one call
+        self._q0, self._v0 = self.plant.q.copy(), self.plant.v.copy()
+        self._rng = np.random.default_rng(0)
+        self._rows0 = compiled.PlantRow(*(getattr(self.plant.rows, f)[0]
+                                          for f in compiled.PlantRow.__dataclass_fields__))
+        self.monitor, self.gap = monitor, 0.0
 
-    return _timed(step, seconds, 10 * n_plants), gap[0]
+    def __call__(self) -> None:
+        b = self.plant
+        b.step(self._rng.uniform(-10.0, 10.0, (self.n, 3)), None, 10, check_stopped=False)
+        if self.monitor:
+            self.gap = max(self.gap, _loop_gap(b.q[0], self._rows0))
+        if b.event.any():  # a rod at its end-stop: start that plant again
+            stopped = np.flatnonzero(b.event)
+            b.reset(stopped, self._q0[stopped], self._v0[stopped])
+
+    def state(self) -> np.ndarray:
+        """The plants' (q, v), flat."""
+        return np.concatenate([self.plant.q.ravel(), self.plant.v.ravel()])
 
 
-def mujoco_speed(seconds: float, solref: tuple[float, float] | None) -> tuple[float, float]:
-    """(physics steps per second, largest loop gap m) of MuJoCo on the same mechanism."""
-    from tripod.model.mjcf import initial_state, mjcf_text  # noqa: PLC0415 -- needs mujoco
-    from tripod.model.robot import Tripod  # noqa: PLC0415
+class MujocoRun:
+    """MuJoCo's run of the ``mujoco_same_mechanism`` rows, the counterpart of
+    :class:`PlantRun`: the same mechanism (:func:`tripod.model.mjcf.mjcf_text` with ``solref``)
+    from the start of the move, random voltages (seeded) held for 10 ``mj_step`` of 1 ms per
+    call; near a rod's stroke end it starts again. With ``monitor`` every call also measures the
+    largest distance of the three loop sites (:attr:`gap`, m)."""
 
-    m = mujoco.MjModel.from_xml_string(mjcf_text(solref=solref))
-    d = mujoco.MjData(m)
-    robot = Tripod("full")
-    q0, v0, _ = robot.state_from_point([0.0347, 0.0696, 0.868], np.zeros(3), np.zeros(3))
-    qp, vp = initial_state(robot, q0, v0)
-    d.qpos[:], d.qvel[:] = qp, vp
-    mujoco.mj_forward(m, d)
-    sites = [(m.site(f"leg{i}_at_M_pred").id, m.site(f"leg{i}_at_M_succ").id) for i in (1, 2, 3)]
-    rng = np.random.default_rng(0)
-    gap = [0.0]
+    steps_per_call = 10   # physics steps of one call
 
-    def step():
-        d.ctrl[:3] = rng.uniform(-10.0, 10.0, 3)
+    def __init__(self, solref: tuple[float, float] | None, monitor: bool = False):
+        from tripod.model.mjcf import initial_state, mjcf_text  # noqa: PLC0415 -- needs mujoco
+        from tripod.model.robot import Tripod  # noqa: PLC0415
+
+        self.m = mujoco.MjModel.from_xml_string(mjcf_text(solref=solref))
+        self.d = mujoco.MjData(self.m)
+        robot = Tripod("full")
+        q0, v0, _ = robot.state_from_point([0.0347, 0.0696, 0.868], np.zeros(3), np.zeros(3))
+        self._qp, self._vp = initial_state(robot, q0, v0)
+        self._restart()
+        self._sites = [(self.m.site(f"leg{i}_at_M_pred").id, self.m.site(f"leg{i}_at_M_succ").id)
+                       for i in (1, 2, 3)]
+        self._rng = np.random.default_rng(0)
+        self.monitor, self.gap = monitor, 0.0
+
+    def _restart(self) -> None:
+        self.d.qpos[:], self.d.qvel[:] = self._qp, self._vp
+        mujoco.mj_forward(self.m, self.d)
+
+    def __call__(self) -> None:
+        m, d = self.m, self.d
+        d.ctrl[:3] = self._rng.uniform(-10.0, 10.0, 3)
         for _ in range(10):
             mujoco.mj_step(m, d)
-        gap[0] = max(gap[0], max(float(np.linalg.norm(d.site_xpos[a] - d.site_xpos[b]))
-                                 for a, b in sites))
+        if self.monitor:
+            x = d.site_xpos
+            self.gap = max(self.gap, max(float(np.linalg.norm(x[a] - x[b])) for a, b in self._sites))
         if abs(d.qpos[2] - 1.025) > 0.17:  # a rod near its stroke end: start again
-            d.qpos[:], d.qvel[:] = qp, vp
-            mujoco.mj_forward(m, d)
+            self._restart()
 
-    return _timed(step, seconds, 10), gap[0]
+    def state(self) -> np.ndarray:
+        """MuJoCo's (qpos, qvel)."""
+        return np.concatenate([self.d.qpos, self.d.qvel])
+
+
+def physics_speeds(runs: list, monitors: list, seconds: float, turns: int = 20
+                   ) -> list[tuple[float, float]]:
+    """(physics steps per second, largest loop gap m) of each of ``runs`` (unmonitored
+    :class:`PlantRun` or :class:`MujocoRun`), timed in ``turns`` alternating turns of
+    ``seconds / turns`` each (after 3 warm-up calls each); then each run's twin in ``monitors``
+    (the same run with ``monitor=True``) repeats as many calls untimed and gives the gap.
+    The turns are shorter than :func:`single_env_speeds`' (0.1 s at ``seconds=2``): a busy
+    machine's load changes within a second, and a runner's call takes tens of microseconds.
+
+    Raises:
+        RuntimeError: a twin did not end in its run's state (then its gap is not the run's).
+    """
+    for run in runs:
+        for _ in range(3):
+            run()
+    counts, times = [3] * len(runs), [0.0] * len(runs)
+    for _ in range(turns):
+        for i, run in enumerate(runs):
+            n, t0 = 0, time.perf_counter()
+            while time.perf_counter() - t0 < seconds / turns:
+                run()
+                n += 1
+            times[i] += time.perf_counter() - t0
+            counts[i] += n
+    out = []
+    for run, twin, n, t in zip(runs, monitors, counts, times, strict=True):
+        for _ in range(n):
+            twin()
+        if not np.array_equal(twin.state(), run.state()):
+            raise RuntimeError(f"the monitored replay of {type(run).__name__} left the timed "
+                               "run's states")
+        out.append(((n - 3) * run.steps_per_call / t, twin.gap))
+    return out
 
 
 def _row(runner: str, mode: str | None, n_envs: int, threads: int, sps: float) -> dict[str, Any]:
@@ -226,13 +298,18 @@ def _measure(args) -> list[dict[str, Any]]:
             rows.append(_row("subproc", mode, 2, 1, subproc_speed(ENV_ID, args.seconds, 2, **kw)))
     if mujoco is not None:
         rows.append(_row("reacher", None, 1, 1, single_env_speed("Reacher-v5", args.seconds)))
-    for n, th in ((1, 1), (64, threads[-1])):
-        sps, gap = plant_speed(n, th, args.seconds)
+    plants = ((1, 1), (64, threads[-1]))
+    solrefs = (("default solref", None), ("solref 0.002 1", (0.002, 1.0))) if mujoco else ()
+
+    def runs(monitor: bool) -> list:
+        return ([PlantRun(n, th, monitor) for n, th in plants]
+                + [MujocoRun(solref, monitor) for _, solref in solrefs])
+
+    speeds = physics_speeds(runs(False), runs(True), args.seconds)
+    for (n, th), (sps, gap) in zip(plants, speeds[:len(plants)], strict=True):
         rows.append({**_row("plant", None, n, th, sps), "loop_gap_m": gap})
-    if mujoco is not None:
-        for label, solref in (("default solref", None), ("solref 0.002 1", (0.002, 1.0))):
-            sps, gap = mujoco_speed(args.seconds, solref)
-            rows.append({**_row("mujoco_same_mechanism", label, 1, 1, sps), "loop_gap_m": gap})
+    for (label, _), (sps, gap) in zip(solrefs, speeds[len(plants):], strict=True):
+        rows.append({**_row("mujoco_same_mechanism", label, 1, 1, sps), "loop_gap_m": gap})
     return rows
 
 
@@ -252,19 +329,21 @@ def _ratios(rows: list[dict[str, Any]]) -> None:
 
 
 def _profile(steps: int) -> None:
-    env = gym.make(ENV_ID, action_mode="residual")
-    env.reset(seed=0)
-    env.action_space.seed(0)
-    prof = cProfile.Profile()
-    prof.enable()
-    for _ in range(steps):
-        _, _, term, trunc, _ = env.step(env.action_space.sample())
-        if term or trunc:
-            env.reset()
-    prof.disable()
-    s = io.StringIO()
-    pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(20)
-    print(s.getvalue())
+    """cProfile of ``steps`` steps of the compiled single env in each action mode."""
+    for mode in ("voltage", "residual"):
+        env = gym.make(ENV_ID, action_mode=mode)
+        env.reset(seed=0)
+        env.action_space.seed(0)
+        prof = cProfile.Profile()
+        prof.enable()
+        for _ in range(steps):
+            _, _, term, trunc, _ = env.step(env.action_space.sample())
+            if term or trunc:
+                env.reset()
+        prof.disable()
+        s = io.StringIO()
+        pstats.Stats(prof, stream=s).sort_stats("tottime").print_stats(20)
+        print(f"--- {ENV_ID}, action_mode={mode!r}, {steps} steps\n{s.getvalue()}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -272,7 +351,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--seconds", type=float, default=2.0, help="seconds per measurement")
     p.add_argument("--json", type=Path, default=None, help="write the rows to this JSON file")
-    p.add_argument("--profile", action="store_true", help="cProfile the single-env loop")
+    p.add_argument("--profile", action="store_true",
+                   help="cProfile the single-env loop (both action modes)")
     p.add_argument("--no-subproc", action="store_true", help="skip the SubprocVecEnv rows")
     args = p.parse_args(argv)
     if compiled.extension() is None:

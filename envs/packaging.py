@@ -244,6 +244,7 @@ class PackagingEnv(PackagingCommand, gym.Env):
         self._n_steps = self._ref["l"].shape[0] - 1
         self._l_mid = self.params.l0 + 0.5 * self.params.stroke
         self._steps = _step_table(self._ref, self._l_mid)
+        self._servo_rows = list(self._ref["servo"])   # servo_targets(k): row views, by k
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(3,), dtype=np.float32)
         self.observation_space = spaces.Box(-_OBS_BOUND, _OBS_BOUND, shape=(len(OBSERVATION_NAMES),),
@@ -310,15 +311,12 @@ class PackagingEnv(PackagingCommand, gym.Env):
             self._start_state = (robot, q, v)
         return self._start_state[1], self._start_state[2]
 
-    def _ref_index(self, k: int) -> int:
-        return min(k, self._ref["l"].shape[0] - 1)
-
     def _get_obs(self) -> np.ndarray:
         """The observation of the current step and readings: :func:`observations` for one env
         in scalar arithmetic (:func:`envs.packaging_terms.scalar_observation`, equal to it bit
         for bit; the programme's entries come from the step table)."""
         k = self._k
-        return scalar_observation(self._steps[self._ref_index(k)], k, *self._meas,
+        return scalar_observation(self._steps[min(k, self._n_steps)], k, *self._meas,
                                   self._prev_action, self.control_dt, self.tau)
 
     def observation_at(self, k: int, l_meas: np.ndarray, dl_meas: np.ndarray,
@@ -349,10 +347,10 @@ class PackagingEnv(PackagingCommand, gym.Env):
         self._k += 1
         err, reason = self._termination(reason)
         terminated = reason is not None
-        reward, reward_info = self._get_rew(a, u, err, terminated)
+        reward, info = self._get_rew(a, u, err, terminated)
         self._prev_action = a
-        info = {**reward_info, "tracking_error": err, "voltages": u, "t": self.t,
-                "termination": reason}
+        info["tracking_error"], info["voltages"] = err, u   # after the reward_* keys
+        info["t"], info["termination"] = self._k * self.control_dt, reason
         if self.render_mode == "human":
             self.render()
         return self._get_obs(), reward, terminated, False, info
@@ -385,7 +383,9 @@ class PackagingEnv(PackagingCommand, gym.Env):
             and the termination reason (``None``: the episode goes on).
         """
         plant = self.plant
-        if reason is None and not _all_finite(plant.q, plant.v):
+        # The compiled plant stops with a non_finite event instead of taking a non-finite state
+        # (reason is not None then): its state after a step without an event is finite.
+        if reason is None and plant.backend != "compiled" and not _all_finite(plant.q, plant.v):
             reason = "non-finite state"
         if reason is not None:
             return math.inf, reason

@@ -52,7 +52,9 @@ class PackagingCommand:
     @staticmethod
     def _check_action(action) -> np.ndarray:
         """``action`` as a float (3,) array in [-1, 1]; NaN or out of range is refused."""
-        a = np.asarray(action, dtype=float).reshape(-1)
+        a = np.asarray(action, dtype=float)
+        if a.ndim != 1:
+            a = a.reshape(-1)
         if a.shape != (3,):
             raise ValueError(f"action must have 3 entries, got shape {np.shape(action)}")
         a0, a1, a2 = a.tolist()
@@ -85,13 +87,14 @@ class PackagingCommand:
         u_max = self.u_max
         if self.action_mode == "voltage":
             u = (u_max * a0, u_max * a1, u_max * a2)
-            servo = self.servo_targets(k)
+            servo = self._servo_rows[min(k, self._n_steps)]   # servo_targets(k)
         else:
             base, servo = self._base_command(k, l_meas, dl_meas)
             b0, b1, b2 = base.tolist()
             rs = self.residual_scale
             u = (b0 + rs * a0, b1 + rs * a1, b2 + rs * a2)
-        return np.array([_clipped(x, u_max) for x in u]), servo
+        # each entry clipped to +-u_max as np.clip does it (NaN stays NaN)
+        return np.array([u_max if x > u_max else (-u_max if x < -u_max else x) for x in u]), servo
 
     def _batch_controller(self) -> BatchCompensatingController | None:
         """The compiled compensating controller (created on first use), or ``None`` when the
@@ -120,11 +123,5 @@ class PackagingCommand:
     def servo_targets(self, k: int) -> np.ndarray:
         """Servo targets (psi, alpha, beta) at control step ``k``, rad: the programmed angles
         (psi = -gamma_pr, alpha = beta = 0) with the servo's rate lead (voltage mode)."""
-        return self._ref["servo"][self._ref_index(k)]
+        return self._servo_rows[min(k, self._n_steps)]
 
-
-def _clipped(x: float, bound: float) -> float:
-    """``x`` clipped to +-``bound`` as np.clip does it (NaN stays NaN)."""
-    if x > bound:
-        return bound
-    return -bound if x < -bound else x

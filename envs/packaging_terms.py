@@ -107,7 +107,7 @@ def _step_table(ref: dict[str, np.ndarray], l_mid: float) -> list[_StepRow]:
         ref["l"].tolist(), ref["dl"].tolist(), prog.tolist(), ref["E"], strict=True)]
 
 
-def _bounded(values: list[float]) -> list[float]:
+def _bounded(values: tuple[float, ...]) -> list[float]:
     """The ``values`` clipped to +-_OBS_BOUND, NaN mapped to +_OBS_BOUND (np.clip, then
     np.nan_to_num)."""
     b = _OBS_BOUND
@@ -157,10 +157,11 @@ def scalar_observation(row: _StepRow, k: int, l_meas: np.ndarray, dl_meas: np.nd
     d0, d1, d2 = dl_meas.tolist()
     p0, p1, p2 = prev_action.tolist()
     phase = 2.0 * min(k * control_dt / tau, 1.0) - 1.0
-    live = (l_pr[0] - l0, l_pr[1] - l1, l_pr[2] - l2, dl_pr[0] - d0, dl_pr[1] - d1,
-            dl_pr[2] - d2, phase, p0, p1, p2)
-    b = _bounded([x * s for x, s in zip(live, _INV_LIVE, strict=True)])
-    return np.array(b[:6] + row.programme + b[6:], dtype=np.float32)
+    s0, s1, s2, s3, s4, s5, s6, s7, s8, s9 = _INV_LIVE
+    b = _bounded(((l_pr[0] - l0) * s0, (l_pr[1] - l1) * s1, (l_pr[2] - l2) * s2,
+                  (dl_pr[0] - d0) * s3, (dl_pr[1] - d1) * s4, (dl_pr[2] - d2) * s5))
+    return np.array(b + row.programme + _bounded((phase * s6, p0 * s7, p1 * s8, p2 * s9)),
+                    dtype=np.float32)
 
 
 def scalar_reward_terms(cfg: RewardConfig, a: np.ndarray, prev: np.ndarray, u: np.ndarray,

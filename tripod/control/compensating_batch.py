@@ -84,6 +84,11 @@ class BatchCompensatingController:
                 raise ParameterError(f"{nm} must be finite and > 0, got {val!r}")
         self._p_ctrl = np.array([p.OA, p.OB, self.b1, self.b2, h, p.r, p.s, c], dtype=float)
         self.n_steps = n
+        # The one-plant path's inputs as memoryviews (cheaper for the C side to take than
+        # ndarrays): the rows of the two tables by step, then the model's numbers.
+        r = self._row
+        self._one_inputs = ([memoryview(g) for g in self._grid], [memoryview(m) for m in self._mid],
+                            *(memoryview(a) for a in (self._p_ctrl, r.p_tree, r.p_loops, r.xi)))
 
     def programme(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The programmed lengths, rates and accelerations (each (N, 3)) at control steps ``k``
@@ -133,7 +138,7 @@ class BatchCompensatingController:
         dl = np.ascontiguousarray(dl_meas, dtype=float)
         u = np.empty((1, 3))
         ok = np.empty(1, dtype=np.int32)
-        r = self._row
-        self._ext.compensating_batch(1, l, dl, self._grid[k], self._mid[k], self._p_ctrl,
-                                     r.p_tree, r.p_loops, r.xi, u, ok, self.threads)
+        grid, mid, p_ctrl, p_tree, p_loops, xi = self._one_inputs
+        self._ext.compensating_batch(1, l, dl, grid[k], mid[k], p_ctrl, p_tree, p_loops, xi, u,
+                                     ok, self.threads)
         return u, self.targets[k].copy(), ok.astype(bool)

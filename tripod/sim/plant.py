@@ -162,6 +162,10 @@ class Plant:
         self._step = rk4_step if integrator == "rk4" else semi_implicit_euler_step
         self._iM = np.array([self.robot.index(n) for n in ("x_M", "y_M", "z_M")])
         self._igamma = self.robot.index("gamma") if self.has_servos else None
+        # point_E's indices as Python ints (x_M, y_M, z_M, gamma, psi, alpha): list indexing
+        self._iE = (tuple(int(i) for i in self._iM) + (int(self._igamma), int(self._sv[0]),
+                                                       int(self._sv[1]))
+                    if self.has_servos else None)
         self._rows_data = self.robot.model.createData()
         dyn = self.robot.dynamics
         self._polar = (PolarForwardDynamics(self.robot.model, self.params, dyn.actuated,
@@ -173,6 +177,9 @@ class Plant:
             row = compiled.plant_inputs(self.robot, self.servo, self._bg,
                                         CONSTRAINT_EVENT_TOLERANCE)
             self._batch = BatchPlant(1, row, dt=self.dt)
+            b = self._batch   # its arrays are never rebound: the plant's views of row 0
+            self._row0 = (b.q[0], b.v[0], b.t, b.voltages[0], b.servo_targets[0], b.event,
+                          b.saturation_count, b.steps, b.last_forces[0], b.last_servo_torques[0])
         q0 = self.robot.inverse_kinematics((self.params.x0, self.params.y0, self.params.z0))
         self.reset(q0, np.zeros(self.robot.model.nv))
 
@@ -254,7 +261,6 @@ class Plant:
         self.steps = 0
         self.event: PlantEvent | None = None
         self.saturation_count = 0
-        self.saturated = np.zeros(3, dtype=bool)
         self.voltages = np.zeros(3)
         self.servo_targets = self.q[self._sv].copy() if self.has_servos else None
         self.last_forces = self.rod_forces(self.voltages)
@@ -283,13 +289,13 @@ class Plant:
 
     def point_E(self) -> np.ndarray:
         """True position of E (3,), m (closed form, equal to ``robot.point_E(q)``)."""
-        q = self.q
         if not self.has_servos:
-            return q[self._iM] + np.array([0.0, 0.0, self.params.l_E])
-        x, y, z = q[self._iM].tolist()
-        ax, ay, az = kin.gripper_axis_scalar(q[self._igamma] + q[self._sv[0]], q[self._sv[1]])
+            return self.q[self._iM] + np.array([0.0, 0.0, self.params.l_E])
+        ix, iy, iz, ig, ipsi, ial = self._iE
+        q = self.q.tolist()   # floats: the same float64 sums and products as numpy's scalars
+        ax, ay, az = kin.gripper_axis_scalar(q[ig] + q[ipsi], q[ial])
         l_E = self.params.l_E
-        return np.array([x + l_E * ax, y + l_E * ay, z + l_E * az])
+        return np.array([q[ix] + l_E * ax, q[iy] + l_E * ay, q[iz] + l_E * az])
 
     def point_M(self) -> np.ndarray:
         """True position of M (3,), m."""
@@ -328,6 +334,12 @@ class Plant:
         return float(np.abs(J[:9] @ self.v).max())
 
     # --- actuators -----------------------------------------------------------------------
+    @property
+    def saturated(self) -> np.ndarray:
+        """Which of the last step's voltages the drivers saturate, |u| > u_max, (3,) bool (all
+        False after a reset)."""
+        return np.abs(self.voltages) > self.params.u_max
+
     def saturate(self, voltages) -> np.ndarray:
         """The voltages the drivers apply: clip(u, -u_max, u_max), V."""
         return np.clip(voltages, -self.params.u_max, self.params.u_max)
@@ -374,27 +386,26 @@ class Plant:
                                     f"({self.event.message}); call reset() first")
         if not (isinstance(n_substeps, (int, np.integer)) and n_substeps >= 1):
             raise ParameterError(f"n_substeps must be an integer >= 1, got {n_substeps!r}")
-        u = kin.as_finite_vector(voltages, "voltages", 3)
+        u = _finite3(voltages, "voltages")[0]
         if servo_targets is not None and self.has_servos:
-            tg = kin.as_finite_vector(servo_targets, "servo_targets", 3)
-            self._check_servo_targets(tg)
+            tg, values = _finite3(servo_targets, "servo_targets")
+            self._check_servo_targets(tg, values)
             self.servo_targets = tg.copy()
-        u0, u1, u2 = u.tolist()
-        u_max = self.params.u_max
-        self.saturated = np.array([abs(u0) > u_max, abs(u1) > u_max, abs(u2) > u_max])
         self.voltages = u.copy()
         if self._batch is not None:
             return self._step_compiled(u, int(n_substeps))
+        saturated = bool(self.saturated.any())
         for _ in range(int(n_substeps)):
-            event = self._step_python(u)
+            event = self._step_python(u, saturated)
             if event is not None:
                 return event
         return None
 
-    def _check_servo_targets(self, tg: np.ndarray) -> None:
-        """Refuse finite servo targets (3,) rad outside the servo range (JointLimitError)."""
+    def _check_servo_targets(self, tg: np.ndarray, values: list[float] | None = None) -> None:
+        """Refuse finite servo targets (3,) rad outside the servo range (JointLimitError);
+        ``values`` are ``tg.tolist()`` when the caller has them."""
         half = self.servo.half_range
-        t0, t1, t2 = tg.tolist()
+        t0, t1, t2 = tg.tolist() if values is None else values
         if abs(t0) > half or abs(t1) > half or abs(t2) > half:
             j = int(np.argmax(np.abs(tg) > half))
             raise JointLimitError(
@@ -403,24 +414,25 @@ class Plant:
                 leg=None, margin=float(abs(tg[j]) - half))
 
     def _step_compiled(self, u: np.ndarray, n_substeps: int) -> PlantEvent | None:
-        b = self._batch
-        b.q[0], b.v[0], b.t[0] = self.q, self.v, self.t
-        b.saturation_count[0], b.steps[0] = self.saturation_count, self.steps
-        b.servo_targets[0] = self.servo_targets
-        b.voltages[0] = u
-        b.event[0] = 0
-        b._advance(n_substeps)
-        self.q, self.v, self.t = b.q[0].copy(), b.v[0].copy(), float(b.t[0])
-        self.saturation_count, self.steps = int(b.saturation_count[0]), int(b.steps[0])
-        self.last_forces = b.last_forces[0].copy()
-        self.last_servo_torques = b.last_servo_torques[0].copy()
-        if b.event[0]:
-            self.event = b.event_of(0)
+        """One call of the compiled plant: the state, counters and command into the batch's
+        row 0, the results out of it (copies: the plant's arrays are its own)."""
+        q, v, t, volts, targets, event, sat, steps, forces, torques = self._row0
+        q[:], v[:], t[0] = self.q, self.v, self.t
+        sat[0], steps[0] = self.saturation_count, self.steps
+        targets[:], volts[:] = self.servo_targets, u
+        event[0] = 0
+        self._batch._advance(n_substeps)
+        self.q, self.v, self.t = q.copy(), v.copy(), t.item(0)
+        self.saturation_count, self.steps = sat.item(0), steps.item(0)
+        self.last_forces, self.last_servo_torques = forces.copy(), torques.copy()
+        if event.item(0):
+            self.event = self._batch.event_of(0)
         return self.event
 
-    def _step_python(self, u: np.ndarray) -> PlantEvent | None:
-        """One step of the Python reference (RK4 or semi-implicit Euler around Pinocchio)."""
-        if self.saturated.any():
+    def _step_python(self, u: np.ndarray, saturated: bool) -> PlantEvent | None:
+        """One step of the Python reference (RK4 or semi-implicit Euler around Pinocchio);
+        ``saturated``: some |u| > u_max."""
+        if saturated:
             self.saturation_count += 1
         us = self.saturate(u)
         r, s = self.params.r, self.params.s
@@ -499,6 +511,22 @@ class Plant:
         return (f"Plant(variant={self.robot.variant!r}, dt={self.dt}, integrator={self.integrator!r}, "
                 f"stabilisation={self.stabilisation!r}, m_w={self.params.m_w}, xi={self.params.xi}, "
                 f"noise={self.sensor_noise_std}, backend={self.backend!r})")
+
+
+def _finite3(x, name: str) -> tuple[np.ndarray, list[float]]:
+    """``x`` as a float (3,) array and its entries as floats, refused as
+    :func:`tripod.model.kinematics.as_finite_vector` refuses it (NaN or infinity:
+    NonFiniteInputError naming ``name``; another shape: ValueError). The common case, three
+    entries with a finite sum, is decided on the floats; any other goes through
+    ``as_finite_vector`` itself, which raises its error or accepts finite entries whose sum
+    overflows."""
+    a = np.asarray(x, dtype=float)
+    if a.shape == (3,):
+        values = a.tolist()
+        if math.isfinite(values[0] + values[1] + values[2]):
+            return a, values
+    a = kin.as_finite_vector(x, name, 3)
+    return a, a.tolist()
 
 
 _FALLBACK_WARNED = False
