@@ -15,10 +15,11 @@ Rows (``--json`` writes them as a list of dicts with the keys ``runner``, ``mode
 * ``reacher``: gymnasium's ``Reacher-v5`` (MuJoCo), when ``mujoco`` is installed (the
   ``[mujoco]`` extra);
 * ``plant`` and ``mujoco_same_mechanism``: physics steps per second of the tripod's compiled
-  plant (one plant, and a batch on 2 threads) against MuJoCo stepping the same mechanism
+  plant (one plant; a batch of 64 on one thread, MuJoCo's thread count; the batch on every
+  thread) against MuJoCo stepping the same mechanism
   (:func:`tripod.model.mjcf.mjcf_text`: three ``connect`` equalities, RK4, 1 ms) with its
   default ``solref`` and a stiff one (0.002 s), random voltages held 10 steps
-  (:func:`physics_speeds`: the four runners in alternating turns, as the single envs); the
+  (:func:`physics_speeds`: the runners in alternating turns, as the single envs); the
   largest loop gap |p_rod - p_M| over the run is printed beside each.
 
   The timed loops carry no monitoring. Each runner's loop gap comes from a second, untimed run
@@ -298,7 +299,9 @@ def _measure(args) -> list[dict[str, Any]]:
             rows.append(_row("subproc", mode, 2, 1, subproc_speed(ENV_ID, args.seconds, 2, **kw)))
     if mujoco is not None:
         rows.append(_row("reacher", None, 1, 1, single_env_speed("Reacher-v5", args.seconds)))
-    plants = ((1, 1), (64, threads[-1]))
+    # one plant per call; a batch on one thread (MuJoCo's thread count: the per-core rate); the
+    # batch on every thread
+    plants = tuple(dict.fromkeys(((1, 1), (64, 1), (64, threads[-1]))))
     solrefs = (("default solref", None), ("solref 0.002 1", (0.002, 1.0))) if mujoco else ()
 
     def runs(monitor: bool) -> list:
