@@ -8,12 +8,13 @@
 #   make bench         benchmarks/dynamics_speed.py (microseconds per dynamics call)
 #   make tune          the classical gains on the training episodes (about 8 CPU-minutes)
 #   make tracking      the full tracking benchmark of docs/tracking.md (1204 episodes, 17 min on one core)
-#   make train         the trainings of docs/rl.md's comparison: SAC and PPO, 5 seeds each
-#                      (Ray Tune sweeps v1_sac and v1_onpolicy; 1 h 17 min and 14-33 min per PPO
-#                      run on the shared 2-core machine, docs/rl.md; runs/sweeps/)
-#   make train-more    the further sweeps of docs/rl.md: TQC (about 1.8x SAC's cost per step)
-#                      and SAC on the paper's law
+#   make train         the trainings of docs/rl.md's comparison: SAC, PPO and TQC, 5 seeds each
+#                      (Ray Tune sweeps v1_sac, v1_onpolicy, v1_tqc; 1 h 17 min, 14-33 min per
+#                      PPO run and 34-49 min per TQC run on the shared 2-core machine,
+#                      docs/rl.md; runs/sweeps/)
+#   make train-more    the further sweep of docs/rl.md: SAC on the paper's law (v1_paper_base)
 #   make compare       the comparison of docs/rl.md from the runs of `make train`
+#   make compare-paper-base  the SAC residual on the paper's law against its base and dob
 #   make viewer-shots  the viewer's browser tests, keeping their screenshots in docs/figures
 #                      (docs/viewer.md; needs Chromium: apt-get install chromium)
 #   make clean         caches and build artefacts (keeps .venv and docs/figures)
@@ -28,7 +29,7 @@ STAMP := $(VENV)/.installed
 TORCH_PIN ?= torch==2.13.0
 FIGURES_DIR ?= docs/figures
 
-.PHONY: tune tracking train train-more compare viewer-shots
+.PHONY: tune tracking train train-more compare compare-paper-base viewer-shots
 .PHONY: all demo demo-forces demo-time-optimal demo-figures demo-control test lint pytest bench clean distclean \
 	venv params-md
 
@@ -70,6 +71,12 @@ lint: $(STAMP)
 pytest: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+compare-paper-base: $(STAMP)
+	$(BIN)/python -m agents.compare --group sac-on-paper $(PAPER_BASE_RUNS) \
+		--baselines compensating-reduced dob --episodes 20 --jobs 2 \
+		--json docs/data/rl_comparison_paper_base.json \
+		--markdown docs/data/rl_comparison_paper_base.md
+
 viewer-shots: $(STAMP)
 	TRIPOD_VIEWER_SHOTS=$(FIGURES_DIR) $(BIN)/python -m pytest -q tests/viz/test_browser.py
 
@@ -94,8 +101,8 @@ tracking: $(STAMP)
 	$(BIN)/python benchmarks/tracking.py --json docs/data/tracking_full.json \
 		--extras-json docs/data/tracking_extras.json
 
-SWEEPS := v1_sac v1_onpolicy
-MORE_SWEEPS := v1_tqc v1_paper_base
+SWEEPS := v1_sac v1_onpolicy v1_tqc
+MORE_SWEEPS := v1_paper_base
 # The sweeps of $(1), one after the other, 2 trials at a time (2 cores).
 define run_sweeps
 	for s in $(1); do \
@@ -113,12 +120,15 @@ train-more: $(STAMP)
 RUNS := runs/sweeps
 SAC_RUNS ?= $(RUNS)/v1_sac/runs/sac_seed*
 PPO_RUNS ?= $(RUNS)/v1_onpolicy/runs/ppo_seed*
+TQC_RUNS ?= $(RUNS)/v1_tqc/runs/tqc_seed*
+PAPER_BASE_RUNS ?= $(RUNS)/v1_paper_base/runs/sac_seed*
 compare: $(STAMP)
 	$(BIN)/python -m agents.compare --group sac $(SAC_RUNS) --group ppo $(PPO_RUNS) \
-		--episodes 20 --json docs/data/rl_comparison.json --markdown docs/data/rl_comparison.md \
+		--group tqc $(TQC_RUNS) --episodes 20 --jobs 2 \
+		--json docs/data/rl_comparison.json --markdown docs/data/rl_comparison.md \
 		--profile docs/figures/rl_profile_combined.png
 	$(BIN)/python -m agents.evaluate --baselines --baseline-dts 0.01 --split validation \
 		--conditions combined --episodes 10 --json docs/data/rl_validation_baselines.json
-	$(BIN)/python -m agents.curves $(SAC_RUNS) $(PPO_RUNS) --out docs/figures/rl_curves.png \
+	$(BIN)/python -m agents.curves $(SAC_RUNS) $(PPO_RUNS) $(TQC_RUNS) --out docs/figures/rl_curves.png \
 		--json docs/data/rl_curves.json --reference-rows docs/data/rl_validation_baselines.json \
 		--reference-controllers dob@10ms adaptive@10ms
