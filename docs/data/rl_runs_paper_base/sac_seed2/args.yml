@@ -1,0 +1,19 @@
+algo: sac
+env_id: tripod/Packaging-v1
+env_kwargs:
+  action_mode: residual
+  base: paper
+hyperparams: {}
+timesteps: 200000
+seed: 2
+n_envs: null
+vec_env: auto
+sim_threads: 1
+device: cpu
+threads: 1
+verbose: 0
+tensorboard: null
+eval_freq: 20000
+eval_episodes: 10
+eval_condition: combined
+deterministic: true
