@@ -91,13 +91,10 @@ def _controller_at(name: str, control_dt: float):
 
 def _run(cells, jobs: int, plant: str = "compiled", log_dir: str | None = None):
     """Run cells ``(controller, condition, specs, motion[, control_dt])``."""
-    def args(c):
-        return (*c[:4], plant, c[4] if len(c) > 4 else 1e-3, log_dir)
-
     if jobs <= 1:
-        return [_run_cell(*args(c)) for c in cells]
+        return [_run_cell(*c[:4], plant, *c[4:], log_dir=log_dir) for c in cells]
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = [pool.submit(_run_cell, *args(c)) for c in cells]
+        futures = [pool.submit(_run_cell, *c[:4], plant, *c[4:], log_dir=log_dir) for c in cells]
         return [f.result() for f in futures]
 
 

@@ -87,7 +87,7 @@ class PackagingCommand:
         u_max = self.u_max
         if self.action_mode == "voltage":
             u = (u_max * a0, u_max * a1, u_max * a2)
-            servo = self._servo_rows[min(k, self._n_steps)]   # servo_targets(k)
+            servo = self.servo_targets(k)
         else:
             base, servo = self._base_command(k, l_meas, dl_meas)
             b0, b1, b2 = base.tolist()

@@ -108,6 +108,7 @@ def test_image_stats_and_difference_on_synthetic_pictures(tmp_path):
     assert image_stats(tmp_path / "a.png", box=(0.0, 0.0, 0.3, 0.3))["fraction"] == 0.0
     assert images_differ(tmp_path / "a.png", tmp_path / "b.png") == pytest.approx(400 / 20000)
     assert images_differ(tmp_path / "b.png", tmp_path / "b.png") == 0.0
+    assert images_differ(img, tmp_path / "b.png") == pytest.approx(400 / 20000)  # an array
 
 
 @pytest.mark.browser
@@ -126,19 +127,13 @@ def test_time_slider_moves_the_mechanism(page, replay, shot_start, tmp_path):
     tab: the change reaches the browser over viser's websocket)."""
     replay.slider.value = round(replay.duration / 2, 2)
     assert replay.t == pytest.approx(replay.duration / 2, abs=replay.dt)
+    start = load_rgb(shot_start)
     shot_mid = page.capture(tmp_path / "mid.png", box=ROBOT_BOX, min_fraction=MIN_FRACTION,
-                            ready=lambda img: _differs(img, shot_start))
+                            ready=lambda img: images_differ(img, start) > 0.01)
     _keep(shot_mid, "viewer_replay_middle.png")
     assert image_stats(shot_mid, box=ROBOT_BOX)["fraction"] > MIN_FRACTION
     change = images_differ(shot_start, shot_mid, box=ROBOT_BOX)
     assert change > MIN_CHANGE, change
-
-
-def _differs(img, reference) -> bool:
-    """The capture's readiness test of the slider test: the picture has changed (a capture
-    that never changes ends in the capture's timeout, a failure)."""
-    return float((np.abs(img.astype(np.int16) - load_rgb(reference).astype(np.int16))
-                  .max(axis=-1) > 8).mean()) > 0.01
 
 
 @pytest.mark.browser

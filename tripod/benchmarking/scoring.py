@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -67,8 +68,6 @@ def save_episode_log(log: SimulationLog | None, log_dir, controller: str, condit
     ep<index>.npz`` (:meth:`SimulationLog.save`), labelled with the controller, condition,
     episode index, control period (s) and the episode's spec (payload kg, friction factor,
     noise m, seed); the path, or ``None`` when the episode could not start (no log)."""
-    from pathlib import Path  # noqa: PLC0415
-
     if log is None:
         return None
     safe = "".join(c if c.isalnum() or c in "-._" else "-" for c in controller)

@@ -31,7 +31,7 @@ def _port_arg(text: str) -> int:
     return port
 
 
-def _serve(viewer, replay=None) -> int:
+def _serve(replay=None) -> int:
     """Block until Ctrl-C (playing the replay, if any); exit status 0."""
     try:
         print("Ctrl-C to stop", flush=True)
@@ -65,7 +65,7 @@ def _cmd_view_log(args: argparse.Namespace) -> int:
             return 0
         if args.play:
             replay.toggle()
-        return _serve(replay.viewer, replay)
+        return _serve(replay)
     finally:
         replay.close()
 
@@ -92,7 +92,7 @@ def _cmd_view(args: argparse.Namespace) -> int:
         print(f"tripod view: M = {np.round(p_M, 4).tolist()} m at {viewer.url}", flush=True)
         if args.once:
             return 0
-        return _serve(viewer)
+        return _serve()
     finally:
         viewer.close()
 

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from tripod.exceptions import LogFormatError
+from tripod.exceptions import LogFormatError, ParameterError
 from tripod.sim.events import PlantEvent
 
 __all__ = ["LOG_FORMAT", "LOG_VERSION", "LOG_ARRAYS", "save_log", "read_log_fields"]
@@ -52,8 +52,6 @@ def save_log(log, path, *, meta: dict[str, Any] | None = None) -> Path:
     Raises:
         ParameterError: ``meta`` cannot be written as JSON.
     """
-    from tripod.exceptions import ParameterError  # noqa: PLC0415 -- keep the header short
-
     path = Path(path)
     if path.suffix != ".npz":
         path = path.with_name(path.name + ".npz")

@@ -29,13 +29,18 @@ imread``, which uses Pillow), both already required by tripod.
 
 from __future__ import annotations
 
+import base64
 import contextlib
+import io
+import json
 import os
 import pathlib
+import select
 import shutil
 import signal
 import subprocess
 import tempfile
+import time
 
 import numpy as np
 
@@ -153,10 +158,6 @@ class BrowserPage:
 
     def _call(self, method: str, params: dict | None = None, timeout: float = 30.0, *,
               browser: bool = False) -> dict:
-        import json  # noqa: PLC0415
-        import select  # noqa: PLC0415
-        import time  # noqa: PLC0415
-
         self._next_id += 1
         msg = {"id": self._next_id, "method": method, "params": params or {}}
         if not browser:
@@ -204,8 +205,6 @@ class BrowserPage:
 
     def grab(self) -> bytes:
         """The viewport now, as PNG bytes."""
-        import base64  # noqa: PLC0415
-
         return base64.b64decode(self._call("Page.captureScreenshot", {"format": "png"})["data"])
 
     def capture(self, out_path, *, box=None, min_fraction: float = 0.05, min_std: float = 10.0,
@@ -229,8 +228,6 @@ class BrowserPage:
             RuntimeError: nothing ready within ``timeout`` (the last picture is still written, to
                 look at).
         """
-        import time  # noqa: PLC0415
-
         out = pathlib.Path(out_path)
         def drawn(img):
             st = _stats(img, box)
@@ -292,8 +289,6 @@ def screenshot(url: str, out_path, *, width: int = 900, height: int = 700, box=N
 
 
 def _decode(png: bytes) -> np.ndarray:
-    import io  # noqa: PLC0415
-
     return _as_rgb(io.BytesIO(png))
 
 
@@ -367,9 +362,11 @@ def _stats(img: np.ndarray, box=None, tol: int = 8) -> dict:
 def images_differ(a, b, *, box=None, tol: int = 8) -> float:
     """Fraction of pixels (inside ``box``) whose colour differs by more than ``tol`` levels.
 
-    ``a`` and ``b`` are PNG paths of the same size; ``box`` as in :func:`image_stats`.
+    ``a`` and ``b`` are PNG paths, or (height, width, 3) uint8 images as :meth:`BrowserPage.
+    capture`'s ``ready`` predicate gets them, of the same size; ``box`` as in
+    :func:`image_stats`.
     """
-    ia, ib = load_rgb(a), load_rgb(b)
+    ia, ib = (x if isinstance(x, np.ndarray) else load_rgb(x) for x in (a, b))
     if ia.shape != ib.shape:
         raise ValueError(f"images differ in size: {ia.shape[1::-1]} vs {ib.shape[1::-1]} px")
     da = _crop(ia, box).astype(np.int16)
