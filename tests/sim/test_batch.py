@@ -85,6 +85,23 @@ def test_threads_change_nothing(factory):
     np.testing.assert_array_equal(out[0], out[1])
 
 
+def test_rebound_arrays_are_the_ones_stepped(factory):
+    """The compiled step's argument list is cached (``BatchPlant._advance``); rebinding one of
+    the plant's arrays must drop it, so that the new array is read and written, not the old."""
+    batch = BatchPlant(1, factory.rows([2.0], [1.0]))
+    q0, v0 = _start(tripod.Tripod("full"))
+    batch.reset(0, q0, v0)
+    batch.step(np.zeros((1, 3)), None, 1)  # builds the cached arguments
+    old_q, old_u = batch.q, batch.voltages
+    before = old_q.copy()
+    batch.q, batch.voltages = old_q.copy(), np.zeros((1, 3))
+    batch.step(np.full((1, 3), 6.0), None, 5)
+    assert np.array_equal(old_q, before)  # the old arrays are left alone ...
+    assert not old_u.any()
+    assert not np.array_equal(batch.q, before)  # ... the new state moved
+    assert batch.steps[0] == 6
+
+
 def test_events_are_per_plant_and_stopped_plants_are_refused(factory):
     """Plant 1 is driven into an end-stop (+24 V on leg 1, -24 V on leg 2: leg 2 retracts into
     its stop first), plant 0 holds: only plant 1 stops; stepping again is refused, naming
