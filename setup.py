@@ -17,6 +17,13 @@ from setuptools.command.build_ext import build_ext
 
 CSRC = os.path.join("tripod", "model", "_csrc")
 OPENMP_FLAG = "-fopenmp"
+# Two math options that leave IEEE arithmetic otherwise alone (no -ffast-math): the math
+# functions need not set errno (sqrt becomes one instruction; sin and cos of one angle are
+# shared), and a division by a value used several times may become a multiplication by its
+# reciprocal (the generated solves divide many entries by one pivot or determinant). The
+# second changes results by rounding only: the equality tests against the Python plant
+# (1e-9) hold with margin; docs/compiled_plant.md gives the measured gain.
+MATH_FLAGS = ("-fno-math-errno", "-freciprocal-math")
 
 
 class OptionalBuildExt(build_ext):
@@ -52,7 +59,7 @@ setup(
             "tripod.model._ctripod",
             sources=[os.path.join(CSRC, "plant.c"), os.path.join(CSRC, "tripod_gen.c")],
             include_dirs=[CSRC],
-            extra_compile_args=(["-O3", OPENMP_FLAG] if unix else ["/O2"]),
+            extra_compile_args=(["-O3", *MATH_FLAGS, OPENMP_FLAG] if unix else ["/O2"]),
             extra_link_args=([OPENMP_FLAG] if unix else []),
             optional=True,
         )

@@ -167,12 +167,23 @@ def _loop_gap(q: np.ndarray, rows) -> float:
     return float(np.abs(phi[:9]).reshape(3, 3).max())
 
 
+#: Commands of a voltage table (cycled).
+N_VOLTAGES = 4096
+
+
+def _voltage_table(n_plants: int) -> np.ndarray:
+    """:data:`N_VOLTAGES` random voltage commands (n_plants, 3) in [-10, 10] V (seeded), drawn
+    before the timing and taken in turn by :class:`PlantRun` and :class:`MujocoRun`, so that
+    neither runner's time includes drawing them."""
+    return np.random.default_rng(0).uniform(-10.0, 10.0, (N_VOLTAGES, n_plants, 3))
+
+
 class PlantRun:
     """The compiled plant's run of the ``plant`` rows: ``n_plants`` plants from the start of the
-    move, random voltages (seeded) held for 10 steps of 1 ms per call, one control period; a
-    plant at a rod's end-stop starts again. With ``monitor`` every call also measures the loop
-    gap of plant 0 (the largest so far in :attr:`gap`, m); without it, the call is the physics
-    and its bookkeeping only (the timed run)."""
+    move, random voltages (:func:`_voltage_table`) held for 10 steps of 1 ms per call, one
+    control period; a plant at a rod's end-stop starts again. With ``monitor`` every call also
+    measures the loop gap of plant 0 (the largest so far in :attr:`gap`, m); without it, the
+    call is the physics and its bookkeeping only (the timed run)."""
 
     def __init__(self, n_plants: int, threads: int, monitor: bool = False):
         venv = PackagingVectorEnv(n_plants, threads=threads, action_mode="voltage")
@@ -180,14 +191,15 @@ class PlantRun:
         self.plant, self.n = venv.plant, n_plants
         self.steps_per_call = 10 * n_plants   # physics steps of one call
         self._q0, self._v0 = self.plant.q.copy(), self.plant.v.copy()
-        self._rng = np.random.default_rng(0)
+        self._u, self._k = _voltage_table(n_plants), 0
         self._rows0 = compiled.PlantRow(*(getattr(self.plant.rows, f)[0]
                                           for f in compiled.PlantRow.__dataclass_fields__))
         self.monitor, self.gap = monitor, 0.0
 
     def __call__(self) -> None:
         b = self.plant
-        b.step(self._rng.uniform(-10.0, 10.0, (self.n, 3)), None, 10, check_stopped=False)
+        self._k = (self._k + 1) % N_VOLTAGES
+        b.step(self._u[self._k], None, 10, check_stopped=False)
         if self.monitor:
             self.gap = max(self.gap, _loop_gap(b.q[0], self._rows0))
         if b.event.any():  # a rod at its end-stop: start that plant again
@@ -202,9 +214,9 @@ class PlantRun:
 class MujocoRun:
     """MuJoCo's run of the ``mujoco_same_mechanism`` rows, the counterpart of
     :class:`PlantRun`: the same mechanism (:func:`tripod.model.mjcf.mjcf_text` with ``solref``)
-    from the start of the move, random voltages (seeded) held for 10 ``mj_step`` of 1 ms per
-    call; near a rod's stroke end it starts again. With ``monitor`` every call also measures the
-    largest distance of the three loop sites (:attr:`gap`, m)."""
+    from the start of the move, the random voltages of :class:`PlantRun` held for 10
+    ``mj_step`` of 1 ms per call; near a rod's stroke end it starts again. With ``monitor``
+    every call also measures the largest distance of the three loop sites (:attr:`gap`, m)."""
 
     steps_per_call = 10   # physics steps of one call
 
@@ -220,7 +232,7 @@ class MujocoRun:
         self._restart()
         self._sites = [(self.m.site(f"leg{i}_at_M_pred").id, self.m.site(f"leg{i}_at_M_succ").id)
                        for i in (1, 2, 3)]
-        self._rng = np.random.default_rng(0)
+        self._u, self._k = _voltage_table(1), 0
         self.monitor, self.gap = monitor, 0.0
 
     def _restart(self) -> None:
@@ -229,7 +241,8 @@ class MujocoRun:
 
     def __call__(self) -> None:
         m, d = self.m, self.d
-        d.ctrl[:3] = self._rng.uniform(-10.0, 10.0, 3)
+        self._k = (self._k + 1) % N_VOLTAGES
+        d.ctrl[:3] = self._u[self._k, 0]
         for _ in range(10):
             mujoco.mj_step(m, d)
         if self.monitor:

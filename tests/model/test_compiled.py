@@ -85,3 +85,19 @@ def test_step_batch_refuses_bad_scalars(row):
         ext.step_batch(1, *([np.zeros(1)] * 11), 1, 0.5, 1, *([np.zeros(1)] * 7))
     with pytest.raises(ValueError, match="threads must be >= 1"):
         ext.step_batch(1, *([np.zeros(1)] * 11), 1, 1e-3, 0, *([np.zeros(1)] * 7))
+
+
+@needs_ext
+def test_stepper_refuses_bad_scalars_and_buffers(row):
+    """The Stepper checks its batch like step_batch: scalars out of range and a buffer of the
+    wrong size are refused by name when it is built."""
+    _, r = row
+    bufs = [np.zeros(1)] * 11
+    with pytest.raises(ValueError, match="dt must be in"):
+        ext.Stepper(1, *bufs, 0.5, 1, *([np.zeros(1)] * 7))
+    with pytest.raises(ValueError, match="threads must be >= 1"):
+        ext.Stepper(1, *bufs, 1e-3, 0, *([np.zeros(1)] * 7))
+    with pytest.raises(ValueError, match="n must be >= 0"):
+        ext.Stepper(-1, *bufs, 1e-3, 1, *([np.zeros(1)] * 7))
+    with pytest.raises(ValueError, match="q must have 16 entries"):
+        ext.Stepper(1, *bufs, 1e-3, 1, *([np.zeros(1)] * 7))

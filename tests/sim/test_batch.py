@@ -136,3 +136,76 @@ def test_bad_commands_name_the_plant(factory):
         batch.step(np.zeros((2, 3)))
     with pytest.raises(tripod.ParameterError, match="threads must be an integer"):
         batch.set_threads(0)
+
+
+def _two_batches(factory, n=3):
+    q0, v0 = _start(tripod.Tripod("full"))
+    out = []
+    for _ in range(2):
+        b = BatchPlant(n, factory.rows([2.0] * n, [1.0] * n))
+        b.reset(slice(None), np.tile(q0, (n, 1)), np.tile(v0, (n, 1)))
+        out.append(b)
+    return out
+
+
+@pytest.mark.parametrize("form", ["list", "float32", "fortran", "int"])
+def test_commands_off_the_fast_path_step_as_their_float64_copies(factory, form):
+    """The compiled stepper takes float64 C-contiguous commands itself; any other form (a list,
+    float32, a Fortran-ordered array, integers) goes through the Python checks and conversion.
+    Both must step the same plants bit for bit, targets included."""
+    fast, slow = _two_batches(factory)
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        u = np.round(rng.uniform(-8.0, 8.0, (3, 3)))  # integers: every form holds them exactly
+        tg = np.round(rng.uniform(-0.5, 0.5, (3, 3)) * 8.0) / 8.0
+        convert = {"list": lambda a: a.tolist(), "float32": lambda a: a.astype(np.float32),
+                   "fortran": np.asfortranarray, "int": lambda a: a.astype(int)}[form]
+        tg_slow = tg if form == "int" else convert(tg)  # integer targets would be whole radians
+        fast.step(u, tg, 10)
+        slow.step(convert(u), tg_slow, 10)
+    assert fast.steps[0] == 50
+    np.testing.assert_array_equal(fast.q, slow.q)
+    np.testing.assert_array_equal(fast.servo_targets, slow.servo_targets)
+    np.testing.assert_array_equal(fast.voltages, slow.voltages)
+
+
+def test_a_refused_command_changes_nothing(factory):
+    """A command refused by the checks (NaN voltages; one target out of range) leaves the state,
+    the held voltages and the held targets as they were: the stepper writes a command only after
+    both halves passed."""
+    batch, _ = _two_batches(factory)
+    batch.step(np.full((3, 3), 2.0), np.zeros((3, 3)), 2)
+    before = [a.copy() for a in (batch.q, batch.voltages, batch.servo_targets, batch.steps)]
+    u = np.full((3, 3), 5.0)
+    tg = np.zeros((3, 3))
+    tg[2, 2] = 2.0  # beyond the servo range (+-90 deg)
+    with pytest.raises(tripod.JointLimitError, match="of plant 2"):
+        batch.step(u, tg, 2)
+    u[0, 0] = np.inf
+    with pytest.raises(tripod.NonFiniteInputError, match="plant 0"):
+        batch.step(u, np.zeros((3, 3)), 2)
+    with pytest.raises(tripod.ParameterError, match="n_substeps"):
+        batch.step(np.zeros((3, 3)), None, 0)
+    for a, b in zip(before, (batch.q, batch.voltages, batch.servo_targets, batch.steps),
+                    strict=True):
+        np.testing.assert_array_equal(a, b)
+
+
+def test_stepper_codes(factory):
+    """The stepper's own answers: 0 stepped; 1 a plant is stopped (with ``check_stopped``),
+    nothing stepped; 2 a command it does not take, nothing written."""
+    batch, _ = _two_batches(factory, n=2)
+    stepper = batch._get_stepper()
+    targets = batch.servo_targets.copy()
+    ok = np.zeros((2, 3))
+    assert stepper.step(ok, None, 3, True) == 0 and batch.steps.tolist() == [3, 3]
+    for bad in ([[0.0] * 3] * 2, np.zeros((2, 3), np.float32), np.zeros((3, 2)), np.zeros(6),
+                np.full((2, 3), np.nan)):
+        assert stepper.step(bad, None, 1, True) == 2
+    assert stepper.step(ok, np.full((2, 3), 0.2), np.int64(1), True) == 2  # not a Python int
+    assert stepper.step(ok, None, 0, True) == 2
+    assert batch.steps.tolist() == [3, 3]
+    np.testing.assert_array_equal(batch.servo_targets, targets)
+    batch.event[1] = 1
+    assert stepper.step(ok, None, 1, True) == 1 and batch.steps.tolist() == [3, 3]
+    assert stepper.step(ok, None, 1, False) == 0 and batch.steps.tolist() == [4, 3]

@@ -33,11 +33,8 @@ from tripod.sim.events import PlantEvent
 __all__ = ["BatchPlant", "PlantRowFactory", "max_threads"]
 
 _NQ = 16
-# A command of at most this many entries is checked for finiteness by a sum of floats (numpy's
-# reductions cost more than that for a few entries).
-_SHORT = 32
-# The attributes whose arrays the compiled step reads or writes: rebinding one drops the cached
-# argument list of :meth:`BatchPlant._advance`.
+# The attributes whose arrays the compiled step reads or writes: rebinding one drops the
+# stepper that holds their buffers (:meth:`BatchPlant._get_stepper`).
 _STEP_ARRAYS = frozenset({"n", "dt", "threads", "rows", "q", "v", "t", "voltages",
                           "servo_targets", "event", "event_real", "event_index",
                           "saturation_count", "steps", "last_forces", "last_servo_torques"})
@@ -117,13 +114,6 @@ class PlantRowFactory:
                                  np.tile(r.limits, (n, 1)))
 
 
-def _finite_sum(a: np.ndarray) -> bool:
-    """Whether the entries of a float array have a finite sum (then all are finite; a sum of
-    finite entries can also overflow: the caller looks at each entry then). A short array is
-    summed in Python."""
-    return math.isfinite(sum(a.ravel().tolist()) if a.size <= _SHORT else a.sum())
-
-
 @functools.lru_cache(maxsize=1)
 def _point_indices() -> tuple[np.ndarray, int, int, int]:
     robot = Tripod("full")
@@ -153,7 +143,7 @@ class BatchPlant:
     """
 
     def __init__(self, n: int, rows: compiled.PlantRow, *, dt: float = 1e-3, threads: int = 1):
-        self._step_args: list | None = None
+        self._stepper = None
         self._ext = compiled.extension()
         if self._ext is None:
             raise ParameterError("the compiled plant is not available: "
@@ -184,7 +174,7 @@ class BatchPlant:
     def __setattr__(self, name: str, value) -> None:
         object.__setattr__(self, name, value)
         if name in _STEP_ARRAYS:
-            object.__setattr__(self, "_step_args", None)
+            object.__setattr__(self, "_stepper", None)
 
     def _rows_array(self, a, name: str) -> np.ndarray:
         a = np.asarray(a, dtype=float)
@@ -245,7 +235,7 @@ class BatchPlant:
         u = np.asarray(voltages, dtype=float)
         if u.shape != (self.n, 3):
             raise ValueError(f"voltages must have shape ({self.n}, 3), got {u.shape}")
-        if not _finite_sum(u) and not np.all(np.isfinite(u)):
+        if not np.all(np.isfinite(u)):
             k = int(np.argwhere(~np.isfinite(u))[0][0])
             raise NonFiniteInputError(f"voltages of plant {k} contain NaN or infinity: "
                                       f"{u[k].tolist()}")
@@ -254,7 +244,7 @@ class BatchPlant:
         tg = np.asarray(servo_targets, dtype=float)
         if tg.shape != (self.n, 3):
             raise ValueError(f"servo_targets must have shape ({self.n}, 3), got {tg.shape}")
-        if not _finite_sum(tg) and not np.all(np.isfinite(tg)):
+        if not np.all(np.isfinite(tg)):
             k = int(np.argwhere(~np.isfinite(tg))[0][0])
             raise NonFiniteInputError(f"servo_targets of plant {k} contain NaN or infinity")
         half = self.rows.limits[:, 2]
@@ -273,11 +263,24 @@ class BatchPlant:
         targets (N, 3) rad (``None``: keep) held. Returns the event codes (N,) int32
         (0: running; k: ``EVENT_KINDS[k - 1]``, see :meth:`events`).
 
+        A float64 C-contiguous command of finite values within the servo range (the common
+        case) is checked and taken by the compiled stepper itself; anything else goes through
+        the checks below, which convert it or refuse it.
+
         Raises:
             NonFiniteInputError, ValueError, JointLimitError: a bad command (names the plant).
             PlantStoppedError: a plant stopped by an earlier event (reset it first), unless
                 ``check_stopped`` is False: then the stopped plants are left as they are.
         """
+        stepper = self._stepper or self._get_stepper()
+        code = stepper.step(voltages, servo_targets, n_substeps, check_stopped)
+        if code:
+            self._step_checked(voltages, servo_targets, n_substeps, check_stopped)
+        return self.event
+
+    def _step_checked(self, voltages, servo_targets, n_substeps, check_stopped: bool) -> None:
+        """:meth:`step` of a command the stepper did not take: check (raising the named error),
+        convert, then step."""
         if check_stopped and self.event.any():
             k = int(np.argmax(self.event != 0))
             raise PlantStoppedError(f"plant {k} stopped at t = {self.event_real[k, 0]:.4f} s "
@@ -289,25 +292,24 @@ class BatchPlant:
             self.servo_targets[:] = tg
         self.voltages[:] = u
         self._advance(int(n_substeps))
-        return self.event
+
+    def _get_stepper(self):
+        """The compiled stepper holding the buffers of the plants' arrays, built once and again
+        after one of :data:`_STEP_ARRAYS` is rebound; the arrays' contents are read and written
+        in place, so changing them needs nothing."""
+        r = self.rows
+        stepper = self._ext.Stepper(
+            self.n, self.q, self.v, self.t, self.voltages, self.servo_targets, r.p_tree,
+            r.p_loops, r.p_plant, r.p_tree_full, r.p_loops_full, r.limits, self.dt,
+            self.threads, self.event, self.event_real, self.event_index, self.saturation_count,
+            self.last_forces, self.last_servo_torques, self.steps)
+        object.__setattr__(self, "_stepper", stepper)
+        return stepper
 
     def _advance(self, n_substeps: int) -> None:
-        """One call of the compiled step on the plants' arrays. Its arguments are built once
-        (memoryviews of the arrays: exporting a buffer of a memoryview costs the C side less
-        than of an ndarray) and rebuilt after any of :data:`_STEP_ARRAYS` is rebound; the
-        arrays' contents are read and written in place, so changing them needs nothing."""
-        args = self._step_args
-        if args is None:
-            r = self.rows
-            args = [self.n, *(memoryview(a) for a in (
-                self.q, self.v, self.t, self.voltages, self.servo_targets, r.p_tree, r.p_loops,
-                r.p_plant, r.p_tree_full, r.p_loops_full, r.limits)),
-                0, self.dt, self.threads, *(memoryview(a) for a in (
-                    self.event, self.event_real, self.event_index, self.saturation_count,
-                    self.last_forces, self.last_servo_torques, self.steps))]
-            self._step_args = args
-        args[12] = n_substeps
-        self._ext.step_batch(*args)
+        """``n_substeps`` steps with the commands in :attr:`voltages` and :attr:`servo_targets`
+        (no checks)."""
+        (self._stepper or self._get_stepper()).advance(n_substeps)
 
     def event_of(self, k: int) -> PlantEvent | None:
         """The :class:`PlantEvent` of plant ``k``, or ``None`` while it runs."""

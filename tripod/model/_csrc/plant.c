@@ -28,12 +28,18 @@
  *              event_index[n] (int32), saturations[n] (int32, in/out), forces[n,3],
  *              torques[n,3], steps[n] (int32, in/out)) -> None
  *
+ *   Stepper(the arguments of step_batch but n_sub): a batch's buffers acquired once, with
+ *       step(u, targets_or_None, n_sub, check_stopped) -> 0 stepped, 1 a plant is stopped,
+ *       2 the command is not a checked-finite float64 (n, 3) array (nothing done), and
+ *       advance(n_sub) (the commands already in the buffers); see Stepper below
+ *
  * Event codes: 0 none, 1 end_stop, 2 servo_range, 3 constraint, 4 non_finite, 5 singular
  * (tripod.sim.events.EVENT_KINDS, offset by one). A plant whose event is set is not stepped.
  */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <math.h>
+#include <limits.h>
 #include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -290,6 +296,83 @@ static PyObject* py_residual(PyObject* self, PyObject* args) {
 enum { B_Q, B_V, B_T, B_U, B_TG, B_PT, B_PL, B_PP, B_PTF, B_PLF, B_LIM, B_EV, B_EVR, B_EVI,
        B_SAT, B_F, B_TQ, B_STEPS, NB };
 
+static const char* const BATCH_NAMES[NB] = {
+    "q", "v", "t", "u", "targets", "p_tree", "p_loops", "p_plant", "p_tree_full",
+    "p_loops_full", "limits", "event", "event_real", "event_index", "saturations", "forces",
+    "torques", "steps"};
+static const Py_ssize_t BATCH_PER[NB] = {NQ, NQ, 1, 3, 3, TRIPOD_N_TREE, TRIPOD_N_LOOPS,
+                                         TRIPOD_N_PLANT, TRIPOD_N_TREE_FULL, TRIPOD_N_LOOPS,
+                                         TRIPOD_N_LIMITS, 1, 3, 1, 1, 3, 3, 1};
+static const char BATCH_FMT[NB] = {'d', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'i',
+                                   'd', 'i', 'i', 'd', 'd', 'i'};
+
+/* The buffers of a batch (o in the order of the enum above), each checked for its format and
+ * n times its per-plant size; the command buffers u and targets are writable when `command`
+ * (a Stepper writes the commands it is given into them). On failure all are released. */
+static int acquire_batch(PyObject* const* o, Py_ssize_t n, int command, Buf* bufs) {
+    for (int k = 0; k < NB; ++k) {
+        const int writable = k == B_Q || k == B_V || k == B_T || k >= B_EV ||
+                             (command && (k == B_U || k == B_TG));
+        if (get_buf(o[k], &bufs[k], writable, BATCH_FMT[k], n * BATCH_PER[k], BATCH_NAMES[k])) {
+            release(bufs, NB);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+static int check_scalars(Py_ssize_t n, double dt, int threads) {
+    if (n < 0) {
+        PyErr_Format(PyExc_ValueError, "n must be >= 0, got %zd", n);
+        return -1;
+    }
+    if (!(dt > 0.0 && dt <= 0.1)) {
+        PyErr_Format(PyExc_ValueError, "dt must be in (0, 0.1] s, got %g", dt);
+        return -1;
+    }
+    if (threads < 1) {
+        PyErr_Format(PyExc_ValueError, "threads must be >= 1, got %d", threads);
+        return -1;
+    }
+    return 0;
+}
+
+/* n_sub steps of plant i of a batch. */
+static void run_plant(Buf* bufs, Py_ssize_t i, int n_sub, double dt) {
+    if (I(B_EV)[i] != EV_NONE) return;
+    double w[WORK_MAX];
+    Params P = {D(B_PT) + i * TRIPOD_N_TREE, D(B_PL) + i * TRIPOD_N_LOOPS,
+                D(B_PP) + i * TRIPOD_N_PLANT, D(B_PTF) + i * TRIPOD_N_TREE_FULL,
+                D(B_PLF) + i * TRIPOD_N_LOOPS, D(B_LIM) + i * TRIPOD_N_LIMITS};
+    Event ev = {EV_NONE, 0, 0.0, 0.0, 0.0};
+    for (int j = 0; j < n_sub && ev.code == EV_NONE; ++j)
+        physics_step(&P, D(B_Q) + i * NQ, D(B_V) + i * NQ, D(B_T) + i, D(B_U) + 3 * i,
+                     D(B_TG) + 3 * i, dt, D(B_F) + 3 * i, D(B_TQ) + 3 * i, I(B_SAT) + i,
+                     I(B_STEPS) + i, w, &ev);
+    if (ev.code != EV_NONE) {
+        I(B_EV)[i] = ev.code;
+        I(B_EVI)[i] = ev.index;
+        D(B_EVR)[3 * i] = ev.t;
+        D(B_EVR)[3 * i + 1] = ev.value;
+        D(B_EVR)[3 * i + 2] = ev.margin;
+    }
+}
+
+/* n_sub steps of every running plant of a batch; call with the GIL released. One thread (or
+ * one plant) runs without an OpenMP region: entering one costs about a microsecond. */
+static void run_batch(Buf* bufs, Py_ssize_t n, int n_sub, double dt, int threads) {
+#ifdef _OPENMP
+    if (threads > 1 && n > 1) {
+        #pragma omp parallel for schedule(static) num_threads(threads)
+        for (Py_ssize_t i = 0; i < n; ++i) run_plant(bufs, i, n_sub, dt);
+        return;
+    }
+#else
+    (void)threads;
+#endif
+    for (Py_ssize_t i = 0; i < n; ++i) run_plant(bufs, i, n_sub, dt);
+}
+
 static PyObject* py_step_batch(PyObject* self, PyObject* args) {
     Py_ssize_t n;
     int n_sub, threads;
@@ -300,54 +383,163 @@ static PyObject* py_step_batch(PyObject* self, PyObject* args) {
                           &o[B_PLF], &o[B_LIM], &n_sub, &dt, &threads, &o[B_EV], &o[B_EVR],
                           &o[B_EVI], &o[B_SAT], &o[B_F], &o[B_TQ], &o[B_STEPS]))
         return NULL;
-    if (n < 0) return PyErr_Format(PyExc_ValueError, "n must be >= 0, got %zd", n);
     if (n_sub < 1) return PyErr_Format(PyExc_ValueError, "n_sub must be >= 1, got %d", n_sub);
-    if (!(dt > 0.0 && dt <= 0.1))
-        return PyErr_Format(PyExc_ValueError, "dt must be in (0, 0.1] s, got %g", dt);
-    if (threads < 1) return PyErr_Format(PyExc_ValueError, "threads must be >= 1, got %d", threads);
-    static const char* names[NB] = {"q", "v", "t", "u", "targets", "p_tree", "p_loops",
-                                    "p_plant", "p_tree_full", "p_loops_full", "limits", "event",
-                                    "event_real", "event_index", "saturations", "forces",
-                                    "torques", "steps"};
-    const Py_ssize_t per[NB] = {NQ, NQ, 1, 3, 3, TRIPOD_N_TREE, TRIPOD_N_LOOPS,
-                                TRIPOD_N_PLANT, TRIPOD_N_TREE_FULL, TRIPOD_N_LOOPS,
-                                TRIPOD_N_LIMITS, 1, 3, 1, 1, 3, 3, 1};
-    static const char fmt[NB] = {'d', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'i',
-                                 'd', 'i', 'i', 'd', 'd', 'i'};
-    static const int writable[NB] = {1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1};
+    if (check_scalars(n, dt, threads)) return NULL;
     Buf bufs[NB] = {0};
-    for (int k = 0; k < NB; ++k)
-        if (get_buf(o[k], &bufs[k], writable[k], fmt[k], n * per[k], names[k])) {
-            release(bufs, NB);
-            return NULL;
-        }
+    if (acquire_batch(o, n, 0, bufs)) return NULL;
     Py_BEGIN_ALLOW_THREADS
-#ifdef _OPENMP
-    #pragma omp parallel for schedule(static) num_threads(threads)
-#endif
-    for (Py_ssize_t i = 0; i < n; ++i) {
-        if (I(B_EV)[i] != EV_NONE) continue;
-        double w[WORK_MAX];
-        Params P = {D(B_PT) + i * TRIPOD_N_TREE, D(B_PL) + i * TRIPOD_N_LOOPS,
-                    D(B_PP) + i * TRIPOD_N_PLANT, D(B_PTF) + i * TRIPOD_N_TREE_FULL,
-                    D(B_PLF) + i * TRIPOD_N_LOOPS, D(B_LIM) + i * TRIPOD_N_LIMITS};
-        Event ev = {EV_NONE, 0, 0.0, 0.0, 0.0};
-        for (int j = 0; j < n_sub && ev.code == EV_NONE; ++j)
-            physics_step(&P, D(B_Q) + i * NQ, D(B_V) + i * NQ, D(B_T) + i, D(B_U) + 3 * i,
-                         D(B_TG) + 3 * i, dt, D(B_F) + 3 * i, D(B_TQ) + 3 * i, I(B_SAT) + i,
-                         I(B_STEPS) + i, w, &ev);
-        if (ev.code != EV_NONE) {
-            I(B_EV)[i] = ev.code;
-            I(B_EVI)[i] = ev.index;
-            D(B_EVR)[3 * i] = ev.t;
-            D(B_EVR)[3 * i + 1] = ev.value;
-            D(B_EVR)[3 * i + 2] = ev.margin;
-        }
-    }
+    run_batch(bufs, n, n_sub, dt, threads);
     Py_END_ALLOW_THREADS
     release(bufs, NB);
     Py_RETURN_NONE;
 }
+
+/* ---------------------------------------------------------------------------------------- */
+/* Stepper: a batch's buffers acquired once                                                  */
+/* ---------------------------------------------------------------------------------------- */
+/* A Stepper holds the buffers of one batch (the arguments of step_batch but n_sub), so that a
+ * step parses four arguments instead of 22, and takes the command itself: step(u, targets,
+ * n_sub, check_stopped) checks it (a C-contiguous float64 (n, 3) array, finite; targets within
+ * each plant's servo range; n_sub a Python int >= 1), copies it into the batch's command
+ * buffers and steps. Anything else is not refused here but handed back: the caller's own
+ * checks then name the error (tripod.sim.BatchPlant), so the messages live in one place.
+ *
+ * step returns STEP_DONE, STEP_STOPPED (check_stopped and some plant's event is set: nothing
+ * was stepped) or STEP_CHECK (the command is not on the fast path: nothing was written). */
+enum { STEP_DONE = 0, STEP_STOPPED = 1, STEP_CHECK = 2 };
+
+typedef struct {
+    PyObject_HEAD
+    Py_ssize_t n;
+    double dt;
+    int threads, held;
+    Buf bufs[NB];
+} Stepper;
+
+static void stepper_dealloc(Stepper* s) {
+    if (s->held) release(s->bufs, NB);
+    Py_TYPE(s)->tp_free((PyObject*)s);
+}
+
+static int stepper_init(Stepper* s, PyObject* args, PyObject* kwds) {
+    Py_ssize_t n;
+    int threads;
+    double dt;
+    PyObject* o[NB];
+    if (kwds != NULL && PyDict_Size(kwds) > 0) {
+        PyErr_SetString(PyExc_TypeError, "Stepper takes positional arguments only");
+        return -1;
+    }
+    if (!PyArg_ParseTuple(args, "nOOOOOOOOOOOdiOOOOOOO", &n, &o[B_Q], &o[B_V], &o[B_T],
+                          &o[B_U], &o[B_TG], &o[B_PT], &o[B_PL], &o[B_PP], &o[B_PTF],
+                          &o[B_PLF], &o[B_LIM], &dt, &threads, &o[B_EV], &o[B_EVR],
+                          &o[B_EVI], &o[B_SAT], &o[B_F], &o[B_TQ], &o[B_STEPS]))
+        return -1;
+    if (check_scalars(n, dt, threads)) return -1;
+    if (s->held) {
+        release(s->bufs, NB);
+        s->held = 0;
+    }
+    memset(s->bufs, 0, sizeof s->bufs);
+    if (acquire_batch(o, n, 1, s->bufs)) return -1;
+    s->held = 1;
+    s->n = n;
+    s->dt = dt;
+    s->threads = threads;
+    return 0;
+}
+
+/* Whether obj is a command of the fast path: a C-contiguous float64 (n, 3) buffer of finite
+ * values (for servo targets, with `limits`: |value| <= each plant's half servo range). When it
+ * is, returns 1 with the view held; else 0, no view held and no Python error set. */
+static int fast_command(PyObject* obj, Py_ssize_t n, const double* limits, Py_buffer* view) {
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) != 0) {
+        PyErr_Clear();
+        return 0;
+    }
+    const char* f = view->format ? view->format : "B";
+    if (*f == '<' || *f == '=' || *f == '@') ++f;
+    int ok = f[0] == 'd' && f[1] == '\0' && view->itemsize == 8 && view->ndim == 2 &&
+             view->shape[0] == n && view->shape[1] == 3;
+    const double* x = (const double*)view->buf;
+    for (Py_ssize_t i = 0; ok && i < n; ++i) {
+        const double half = limits ? limits[i * TRIPOD_N_LIMITS + TRIPOD_LIM_SERVO_HALF_RANGE]
+                                   : INFINITY;
+        for (int j = 0; j < 3; ++j) ok &= isfinite(x[3 * i + j]) && fabs(x[3 * i + j]) <= half;
+    }
+    if (!ok) PyBuffer_Release(view);
+    return ok;
+}
+
+static void copy_command(Py_buffer* view, double* dst, Py_ssize_t n) {
+    if (view->buf != dst) memcpy(dst, view->buf, (size_t)(3 * n) * sizeof(double));
+    PyBuffer_Release(view);
+}
+
+static PyObject* stepper_step(Stepper* s, PyObject* const* args, Py_ssize_t nargs) {
+    if (nargs != 4)
+        return PyErr_Format(PyExc_TypeError, "step takes 4 arguments (u, targets, n_sub, "
+                            "check_stopped), got %zd", nargs);
+    Buf* bufs = s->bufs;
+    const int check_stopped = PyObject_IsTrue(args[3]);
+    if (check_stopped < 0) return NULL;
+    if (check_stopped)
+        for (Py_ssize_t i = 0; i < s->n; ++i)
+            if (I(B_EV)[i] != EV_NONE) return PyLong_FromLong(STEP_STOPPED);
+    if (!PyLong_CheckExact(args[2])) return PyLong_FromLong(STEP_CHECK);
+    const long n_sub = PyLong_AsLong(args[2]);
+    if (n_sub < 1 || n_sub > INT_MAX) {
+        PyErr_Clear();
+        return PyLong_FromLong(STEP_CHECK);
+    }
+    Py_buffer vu, vt;
+    if (!fast_command(args[0], s->n, NULL, &vu)) return PyLong_FromLong(STEP_CHECK);
+    const int has_tg = args[1] != Py_None;
+    if (has_tg && !fast_command(args[1], s->n, D(B_LIM), &vt)) {
+        PyBuffer_Release(&vu);
+        return PyLong_FromLong(STEP_CHECK);
+    }
+    copy_command(&vu, D(B_U), s->n);
+    if (has_tg) copy_command(&vt, D(B_TG), s->n);
+    Py_BEGIN_ALLOW_THREADS
+    run_batch(bufs, s->n, (int)n_sub, s->dt, s->threads);
+    Py_END_ALLOW_THREADS
+    return PyLong_FromLong(STEP_DONE);
+}
+
+static PyObject* stepper_advance(Stepper* s, PyObject* arg) {
+    const long n_sub = PyLong_AsLong(arg);
+    if (n_sub == -1 && PyErr_Occurred()) return NULL;
+    if (n_sub < 1 || n_sub > INT_MAX)
+        return PyErr_Format(PyExc_ValueError, "n_sub must be in [1, %d], got %ld", INT_MAX, n_sub);
+    Py_BEGIN_ALLOW_THREADS
+    run_batch(s->bufs, s->n, (int)n_sub, s->dt, s->threads);
+    Py_END_ALLOW_THREADS
+    Py_RETURN_NONE;
+}
+
+static PyMethodDef stepper_methods[] = {
+    {"step", (PyCFunction)(void (*)(void))stepper_step, METH_FASTCALL,
+     "step(u, targets, n_sub, check_stopped) -> 0 stepped, 1 a plant is stopped (nothing "
+     "done), 2 the command is not on the fast path (nothing done: check it and call advance)"},
+    {"advance", (PyCFunction)stepper_advance, METH_O,
+     "advance(n_sub): n_sub steps with the commands in the batch's buffers"},
+    {NULL, NULL, 0, NULL}};
+
+static PyTypeObject StepperType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "tripod.model._ctripod.Stepper",
+    .tp_basicsize = sizeof(Stepper),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "Stepper(n, q, v, t, u, targets, p_tree, p_loops, p_plant, p_tree_full, "
+              "p_loops_full, limits, dt, threads, event, event_real, event_index, saturations, "
+              "forces, torques, steps): the buffers of a batch (as step_batch, without n_sub), "
+              "held until the Stepper is dropped",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)stepper_init,
+    .tp_dealloc = (destructor)stepper_dealloc,
+    .tp_methods = stepper_methods,
+};
 
 static PyObject* py_reduced_id_batch(PyObject* self, PyObject* args) {
     Py_ssize_t n;
@@ -458,8 +650,15 @@ PyMODINIT_FUNC PyInit__ctripod(void) {
                      WORK_MAX);
         return NULL;
     }
+    if (PyType_Ready(&StepperType) < 0) return NULL;
     PyObject* m = PyModule_Create(&module);
     if (m == NULL) return NULL;
+    Py_INCREF(&StepperType);
+    if (PyModule_AddObject(m, "Stepper", (PyObject*)&StepperType) < 0) {
+        Py_DECREF(&StepperType);
+        Py_DECREF(m);
+        return NULL;
+    }
     PyModule_AddIntConstant(m, "NQ", NQ);
     PyModule_AddIntConstant(m, "N_TREE", TRIPOD_N_TREE);
     PyModule_AddIntConstant(m, "N_TREE_FULL", TRIPOD_N_TREE_FULL);
