@@ -37,7 +37,9 @@ all: test
 
 venv: $(STAMP)
 
-$(STAMP): pyproject.toml
+# The C sources are prerequisites too: after a change of the compiled plant (a pull, an edit),
+# `make test` and `make demo` rebuild the extension instead of running a stale one.
+$(STAMP): pyproject.toml setup.py $(wildcard tripod/model/_csrc/*.c tripod/model/_csrc/*.h)
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/pip install $(TORCH_PIN)
 	$(BIN)/pip install -e '.[rl,dev,mujoco,sweep,viz]'

@@ -3,6 +3,8 @@ from a model, the topology check, and the refusal of bad buffers (never a crash)
 
 from __future__ import annotations
 
+import types
+
 import numpy as np
 import pytest
 
@@ -49,6 +51,22 @@ def test_other_parameters_keep_the_topology():
 def test_extension_layout_matches_this_checkout():
     assert cm.unavailable_reason() is None
     assert ext.NQ == 16 and ext.N_TREE == cm.layout().n_tree
+    assert ext.API == cm.EXTENSION_API
+
+
+def test_a_build_of_older_sources_is_reported_stale(monkeypatch):
+    """An extension without the interface version this checkout calls (a build left from older
+    sources) is not used: the reason names both versions and the rebuild."""
+    monkeypatch.setattr(cm, "_ctripod", types.SimpleNamespace(NQ=16))  # no API: version 1
+    cm.unavailable_reason.cache_clear()
+    try:
+        reason = cm.unavailable_reason()
+        assert cm.extension() is None
+    finally:
+        monkeypatch.undo()
+        cm.unavailable_reason.cache_clear()
+    assert reason is not None and "interface version 1" in reason
+    assert f"calls {cm.EXTENSION_API}" in reason and "pip install -e ." in reason
 
 
 @needs_ext

@@ -32,10 +32,10 @@ except ImportError as _exc:  # no compiler at install, or a stale build: the Pyt
 else:
     _IMPORT_ERROR = None
 
-__all__ = ["extension", "unavailable_reason", "nonzero_masks", "PlantRow", "PlantLayout", "PLANT_CONSTANTS",
-           "ReducedLayout", "ReducedRow", "reduced_layout", "reduced_model", "reduced_inputs",
-           "LIMITS", "layout", "polar_chain", "reference_chains", "check_topology",
-           "plant_inputs"]
+__all__ = ["extension", "unavailable_reason", "EXTENSION_API", "nonzero_masks", "PlantRow",
+           "PlantLayout", "PLANT_CONSTANTS", "ReducedLayout", "ReducedRow", "reduced_layout",
+           "reduced_model", "reduced_inputs", "LIMITS", "layout", "polar_chain",
+           "reference_chains", "check_topology", "plant_inputs"]
 
 #: Joints shared by the full (cartesian) and the polar tree, in the polar tree's order.
 _SHARED = ("leg1_phi", "leg1_delta", "leg1_prismatic", "leg2_phi", "leg2_delta", "leg2_prismatic",
@@ -46,6 +46,9 @@ _SERVOS = ("gripper_psi", "gripper_alpha", "gripper_beta")
 #: Names of the plant constants, in the order of the ``p_plant`` input.
 PLANT_CONSTANTS = ("r", "s", "u_max", "xi1", "xi2", "xi3", "stall", "no_load", "band", "kd1",
                    "kd2", "kd3", "Kp", "Kd")
+#: The version of the extension's Python interface that this checkout calls
+#: (``TRIPOD_PLANT_API`` in ``plant.c``).
+EXTENSION_API = 2
 #: Names of the event limits, in the order of the ``limits`` input of the plant step.
 LIMITS = ("l_min", "l_max", "servo_half_range", "constraint_tolerance", "l_E")
 
@@ -59,11 +62,15 @@ def extension():
 @functools.lru_cache(maxsize=1)
 def unavailable_reason() -> str | None:
     """Why the compiled plant cannot run, or ``None`` when it can: the extension was not built
-    (no C compiler at install), or it was built for another layout than this checkout's (rebuild
-    it: ``pip install -e .``)."""
+    (no C compiler at install), or it was built from other sources than this checkout's: another
+    interface version or layout (rebuild it: ``pip install -e .``)."""
     if _ctripod is None:
         return (f"the C extension tripod.model._ctripod was not built ({_IMPORT_ERROR}); "
                 "install a C compiler and run pip install -e .")
+    api = getattr(_ctripod, "API", 1)
+    if api != EXTENSION_API:
+        return (f"the built extension has interface version {api}, this checkout calls "
+                f"{EXTENSION_API}: rebuild it (pip install -e .)")
     lay = layout()
     red = reduced_layout()
     built = tuple(getattr(_ctripod, k, None) for k in ("NQ", "N_TREE", "N_TREE_FULL", "N_LOOPS",

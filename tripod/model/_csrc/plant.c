@@ -62,6 +62,9 @@ int tripod_compensating_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int*
                              casadi_int* sz_w);
 
 #define NQ TRIPOD_NQ
+/* The version of this module's Python interface, checked by tripod.model.compiled (a build of
+ * older sources is then refused as stale): 2 added the Stepper. */
+#define TRIPOD_PLANT_API 2
 enum { EV_NONE = 0, EV_END_STOP, EV_SERVO_RANGE, EV_CONSTRAINT, EV_NON_FINITE, EV_SINGULAR };
 
 /* Work doubles of a generated function call: each thread keeps one array on its stack; the
@@ -659,6 +662,7 @@ PyMODINIT_FUNC PyInit__ctripod(void) {
         Py_DECREF(m);
         return NULL;
     }
+    PyModule_AddIntConstant(m, "API", TRIPOD_PLANT_API);
     PyModule_AddIntConstant(m, "NQ", NQ);
     PyModule_AddIntConstant(m, "N_TREE", TRIPOD_N_TREE);
     PyModule_AddIntConstant(m, "N_TREE_FULL", TRIPOD_N_TREE_FULL);
