@@ -22,7 +22,7 @@ OPENMP_FLAG = "-fopenmp"
 # shared), and a division by a value used several times may become a multiplication by its
 # reciprocal (the generated solves divide many entries by one pivot or determinant). The
 # second changes results by rounding only: the equality tests against the Python plant
-# (1e-9) hold with margin; docs/compiled_plant.md gives the measured gain.
+# (1e-9) hold with margin (docs/compiled_plant.md, "The build").
 MATH_FLAGS = ("-fno-math-errno", "-freciprocal-math")
 
 
