@@ -73,6 +73,7 @@ from agents.runs import (
     next_run_dir,
     prepare_run_dir,
 )
+from envs.packaging import signature_defaults
 from envs.sb3 import VECTOR_ENVS, SB3PackagingVecEnv
 from tripod.benchmarking import CONDITIONS, episodes
 from tripod.model import compiled
@@ -290,11 +291,10 @@ def _resolved_env_kwargs(env_id: str, env_kwargs: dict[str, Any]) -> dict[str, A
     if isinstance(entry, str):
         mod, _, name = entry.partition(":")
         entry = getattr(importlib.import_module(mod), name)
-    out: dict[str, Any] = {}
-    for k, p in inspect.signature(entry).parameters.items():
-        if p.default is not inspect.Parameter.empty and k != "render_mode":
-            v = p.default
-            out[k] = list(v) if isinstance(v, tuple) else v
+    if hasattr(entry, "default_kwargs"):  # the envs of this project: their whole chain
+        out = dict(entry.default_kwargs())
+    else:
+        out = signature_defaults(entry, skip=("render_mode",))
     out.update(spec.kwargs or {})
     out.update(env_kwargs)
     return out

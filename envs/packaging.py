@@ -15,6 +15,7 @@ conditions of an episode.
 
 from __future__ import annotations
 
+import inspect
 import math
 from typing import Any
 
@@ -48,6 +49,7 @@ __all__ = [
     "OBSERVATION_NAMES",
     "OBSERVATION_SCALES",
     "DEFAULT_MAX_EPISODE_STEPS",
+    "signature_defaults",
 ]
 
 #: Action modes of :class:`PackagingEnv`.
@@ -57,6 +59,16 @@ DEFAULT_MAX_EPISODE_STEPS = 320
 
 # Errors of the controller or the plant that end an episode (termination) instead of raising.
 _STEP_ERRORS = (TripodError, FloatingPointError, np.linalg.LinAlgError)
+
+
+def signature_defaults(func, skip: tuple[str, ...] = ()) -> dict[str, Any]:
+    """The keyword arguments of ``func`` that have defaults, with them (tuples as lists, as YAML
+    writes them), but those in ``skip``."""
+    out: dict[str, Any] = {}
+    for k, p in inspect.signature(func).parameters.items():
+        if p.default is not inspect.Parameter.empty and k not in skip:
+            out[k] = list(p.default) if isinstance(p.default, tuple) else p.default
+    return out
 
 
 class PackagingEnv(PackagingCommand, gym.Env):
@@ -259,6 +271,12 @@ class PackagingEnv(PackagingCommand, gym.Env):
         self._meas = (np.zeros(3), np.zeros(3))
         self._start_state = None
         self._renderer = None
+
+    @classmethod
+    def default_kwargs(cls) -> dict[str, Any]:
+        """Every constructor argument but ``render_mode``, with its default: what a run record
+        stores (``agents.train``) so that it stays exact when a default changes."""
+        return signature_defaults(cls.__init__, skip=("render_mode",))
 
     # ------------------------------------------------------------------------------------------
     @property

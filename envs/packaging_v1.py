@@ -30,7 +30,13 @@ import numpy as np
 from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 
-from envs.packaging import _OBS_BOUND, OBSERVATION_NAMES, OBSERVATION_SCALES, PackagingEnv
+from envs.packaging import (
+    _OBS_BOUND,
+    OBSERVATION_NAMES,
+    OBSERVATION_SCALES,
+    PackagingEnv,
+    signature_defaults,
+)
 from envs.vector import PackagingVectorEnv
 from tripod.benchmarking.controllers import make_controller, tuned_gains
 from tripod.control.batch import (
@@ -41,7 +47,7 @@ from tripod.control.batch import (
 from tripod.exceptions import ParameterError
 from tripod.viz.renderer import TripodRenderer
 
-__all__ = ["PackagingV1VectorEnv", "PackagingEnvV1", "BASES", "V1_OBSERVATION_NAMES",
+__all__ = ["PackagingV1VectorEnv", "PackagingEnvV1", "BASES", "V0_DEFAULTS", "V1_OBSERVATION_NAMES",
            "v1_observation_names", "DEFAULT_HISTORY"]
 
 #: Base controllers of the residual mode (the names of ``tripod.benchmarking.make_controller``
@@ -49,6 +55,8 @@ __all__ = ["PackagingV1VectorEnv", "PackagingEnvV1", "BASES", "V1_OBSERVATION_NA
 BASES = ("paper", "integral", "adaptive", "dob")
 #: Steps of error and action history in the default observation.
 DEFAULT_HISTORY = 4
+#: v0 arguments whose default v1 changes: every episode draws a payload and a friction scale.
+V0_DEFAULTS = {"randomize_payload": True, "randomize_friction": True}
 #: Scale of the integral of the length error in the observation, m s.
 _Z_SCALE = 0.005
 #: Steps after which the single env's inner vector env truncates (its noise buffer's length); the
@@ -187,8 +195,8 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
                 and tracking_scale > 0):
             raise ParameterError(f"tracking_scale must be a length > 0 m, got {tracking_scale!r}")
         self.tracking_scale = float(tracking_scale)
-        env_kwargs.setdefault("randomize_payload", True)
-        env_kwargs.setdefault("randomize_friction", True)
+        for k, v in V0_DEFAULTS.items():
+            env_kwargs.setdefault(k, v)
         self._v1 = {"randomize_noise": randomize_noise, "noise_range": noise_range,
                     "zero_noise_probability": zero_noise_probability}
         super().__init__(num_envs, threads=threads, **env_kwargs)
@@ -219,6 +227,14 @@ class PackagingV1VectorEnv(PackagingVectorEnv):
         self.u_commanded = np.zeros((n, 3))  # base + residual before the drivers clip it, V
         self.e_hist = np.zeros((n, history, 3))
         self.a_hist = np.zeros((n, history, 3))
+
+    @classmethod
+    def default_kwargs(cls) -> dict[str, Any]:
+        """Every argument but ``num_envs`` with its default, v0's included with v1's defaults
+        (:data:`V0_DEFAULTS`)."""
+        return {**super().default_kwargs(),
+                **signature_defaults(PackagingV1VectorEnv.__init__, skip=("num_envs",)),
+                **V0_DEFAULTS}
 
     def _make_config(self, **env_kwargs: Any) -> PackagingEnv:
         return _V1Config(**self._v1, **env_kwargs)
@@ -306,6 +322,16 @@ class PackagingEnvV1(gym.Env):
         self.render_mode, self.width, self.height = render_mode, int(width), int(height)
         self._renderer = None
         self._done = True
+
+    @classmethod
+    def default_kwargs(cls) -> dict[str, Any]:
+        """Every argument but ``render_mode`` with its default: ``width``, ``height`` and those
+        of :class:`PackagingV1VectorEnv` but the two this env fixes (``max_episode_steps``,
+        ``autoreset_mode``)."""
+        vector = PackagingV1VectorEnv.default_kwargs()
+        for k in ("max_episode_steps", "autoreset_mode"):
+            del vector[k]
+        return {**signature_defaults(cls.__init__, skip=("render_mode",)), **vector}
 
     @property
     def unwrapped_vector(self) -> PackagingV1VectorEnv:

@@ -35,6 +35,7 @@ from envs.packaging import (
     PackagingEnv,
     observations,
     reward_terms,
+    signature_defaults,
 )
 from tripod.control.compensating_batch import BatchCompensatingController
 from tripod.exceptions import NonFiniteInputError, ParameterError
@@ -108,6 +109,13 @@ class PackagingVectorEnv(gym.vector.VectorEnv):
         self._noise = np.zeros((n, self.max_episode_steps + 2, 6))
         self._autoreset = np.zeros(n, dtype=bool)
         self.episodes: list[Any] = [None] * n
+
+    @classmethod
+    def default_kwargs(cls) -> dict[str, Any]:
+        """Every argument but ``num_envs`` with its default, those of :class:`PackagingEnv` it
+        passes on included (see :meth:`PackagingEnv.default_kwargs`)."""
+        return {**signature_defaults(PackagingVectorEnv.__init__, skip=("num_envs",)),
+                **signature_defaults(PackagingEnv.__init__, skip=("render_mode", "plant_backend"))}
 
     def _make_config(self, **env_kwargs: Any) -> PackagingEnv:
         """The single env whose arguments, spaces, tables and draws the vector env uses."""

@@ -36,6 +36,7 @@ from agents.train import (
     parse_kv,
     train,
 )
+from envs.packaging import PackagingEnv
 
 _SB3 = ("ppo", "sac", "td3")
 _POLICY = {"recurrentppo": "MlpLstmPolicy"}
@@ -105,6 +106,9 @@ def test_smoke_training(algo, tmp_path):
     config = yaml.safe_load((out / "config.yml").read_text())
     assert config["algo"] == algo and config["env_id"] == "tripod/Packaging-v0"
     assert config["env_kwargs"]["randomize_payload"] is True
+    # the record holds every argument of the env's constructor chain, the given ones applied
+    assert config["env_kwargs_resolved"] == {**PackagingEnv.default_kwargs(),
+                                             **config["env_kwargs"]}
     assert (out / "vecnormalize.pkl").exists() == bool(config.get("normalize"))
     assert "agents.train" in (out / "command.txt").read_text()
     info = yaml.safe_load((out / "train_info.yml").read_text())

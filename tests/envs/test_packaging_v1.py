@@ -10,6 +10,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import envs
+from envs.packaging import PackagingEnv
 from envs.packaging_v1 import PackagingEnvV1, PackagingV1VectorEnv, v1_observation_names
 from tripod import benchmarking as bm
 from tripod.exceptions import ParameterError
@@ -150,3 +151,29 @@ def test_random_residual_soak():
                        for r in reasons), reasons
         ended += int((term | trunc).sum())
     assert ended >= 64  # every sub-env finished at least one episode
+
+
+@pytest.mark.parametrize("env_id", ["tripod/Packaging-v0", "tripod/Packaging-v1"])
+def test_default_kwargs_are_the_defaults(env_id):
+    """``default_kwargs()`` (what a run record stores) names every argument through the env's
+    chain of constructors with the default each one takes: the env built with them runs the
+    same episodes as the env built without (v1: payload and friction drawn; a wrong default of
+    either changes the observations)."""
+    entry = {"tripod/Packaging-v0": PackagingEnv, "tripod/Packaging-v1": PackagingEnvV1}[env_id]
+    kw = entry.default_kwargs()
+    if env_id.endswith("v1"):
+        assert kw["randomize_payload"] is True and kw["randomize_friction"] is True
+        assert {"history", "base", "noise_range", "threads", "control_dt"} <= set(kw)
+        assert "max_episode_steps" not in kw and "plant_backend" not in kw
+    else:
+        assert {"plant_backend", "control_dt", "randomize_payload", "width"} <= set(kw)
+    runs = []
+    for kwargs in ({}, kw):
+        env = gym.make(env_id, **kwargs)
+        obs, _ = env.reset(seed=11)
+        out = [obs]
+        for _ in range(5):
+            out.append(env.step(np.full(3, 0.2, dtype=np.float32))[0])
+        runs.append(np.array(out))
+        env.close()
+    np.testing.assert_array_equal(runs[0], runs[1])
