@@ -3,6 +3,9 @@ Python plant, threads not changing a bit, and the fast rows of payload and frict
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 
@@ -86,8 +89,9 @@ def test_threads_change_nothing(factory):
 
 
 def test_rebound_arrays_are_the_ones_stepped(factory):
-    """The compiled step's argument list is cached (``BatchPlant._advance``); rebinding one of
-    the plant's arrays must drop it, so that the new array is read and written, not the old."""
+    """The compiled stepper holds the buffers of the plant's arrays (``BatchPlant._get_stepper``);
+    rebinding one of them must drop it, so that the new array is read and written, not the
+    old."""
     batch = BatchPlant(1, factory.rows([2.0], [1.0]))
     q0, v0 = _start(tripod.Tripod("full"))
     batch.reset(0, q0, v0)
@@ -183,9 +187,10 @@ def test_a_refused_command_changes_nothing(factory):
         batch.step(u, tg, 2)
     u[0, 0] = np.inf
     with pytest.raises(tripod.NonFiniteInputError, match="plant 0"):
-        batch.step(u, np.zeros((3, 3)), 2)
-    with pytest.raises(tripod.ParameterError, match="n_substeps"):
-        batch.step(np.zeros((3, 3)), None, 0)
+        batch.step(u, np.full((3, 3), 0.1), 2)  # targets differing from the held ones
+    for n_sub in (0, 2**31, True):
+        with pytest.raises(tripod.ParameterError, match="n_substeps"):
+            batch.step(np.full((3, 3), 1.0), np.full((3, 3), 0.1), n_sub)
     for a, b in zip(before, (batch.q, batch.voltages, batch.servo_targets, batch.steps),
                     strict=True):
         np.testing.assert_array_equal(a, b)
@@ -207,5 +212,78 @@ def test_stepper_codes(factory):
     assert batch.steps.tolist() == [3, 3]
     np.testing.assert_array_equal(batch.servo_targets, targets)
     batch.event[1] = 1
-    assert stepper.step(ok, None, 1, True) == 1 and batch.steps.tolist() == [3, 3]
-    assert stepper.step(ok, None, 1, False) == 0 and batch.steps.tolist() == [4, 3]
+    other = np.full((2, 3), 3.0)  # a command differing from the held one
+    assert stepper.step(other, None, 1, True) == 1 and batch.steps.tolist() == [3, 3]
+    assert not batch.voltages.any()
+    assert stepper.step(other, None, 1, False) == 0 and batch.steps.tolist() == [4, 3]
+    np.testing.assert_array_equal(batch.voltages, other)
+
+
+def test_a_command_that_is_the_batch_s_own_array_means_the_same_on_both_paths(factory):
+    """The batch's voltage array given as the servo targets (and the targets as the voltages):
+    a command is its values at the call, whether given as the array itself or as a list."""
+    for swap in ("targets_are_voltages", "voltages_are_targets"):
+        ends = []
+        for form in (np.asarray, lambda a: a.tolist()):
+            batch, _ = _two_batches(factory, n=2)
+            batch.step(np.full((2, 3), 0.25), np.full((2, 3), 0.5), 1)
+            if swap == "targets_are_voltages":
+                batch.step(form(np.full((2, 3), 0.75)), form(batch.voltages), 1)
+            else:
+                batch.step(form(batch.servo_targets), form(np.full((2, 3), -0.25)), 1)
+            ends.append((batch.voltages.copy(), batch.servo_targets.copy()))
+        for a, b in zip(*ends, strict=True):
+            np.testing.assert_array_equal(a, b)
+        want = (0.75, 0.25) if swap == "targets_are_voltages" else (0.5, -0.25)
+        assert (ends[0][0][0, 0], ends[0][1][0, 0]) == want
+
+
+def test_a_stepper_is_built_once_and_refuses_without_a_batch():
+    """Building a Stepper twice is refused (a second set of buffers could be swapped in under
+    a step running without the GIL), and a Stepper holding no batch (``__new__`` only, or a
+    failed build) refuses to step instead of touching memory. Run in a subprocess: a crash
+    there fails this test instead of ending the session."""
+    code = """
+import numpy as np, sys
+from envs.vector import PackagingVectorEnv
+from tripod.model import compiled
+ext = compiled.extension()
+venv = PackagingVectorEnv(2, threads=1, action_mode="voltage")
+venv.reset(seed=0)
+b = venv.plant
+r = b.rows
+args = [b.n, b.q, b.v, b.t, b.voltages, b.servo_targets, r.p_tree, r.p_loops, r.p_plant,
+        r.p_tree_full, r.p_loops_full, r.limits, b.dt, 1, b.event, b.event_real,
+        b.event_index, b.saturation_count, b.last_forces, b.last_servo_torques, b.steps]
+s = ext.Stepper(*args)
+bad = list(args)
+bad[1] = np.zeros(10)
+try:
+    s.__init__(*bad)
+except TypeError as e:
+    assert "already holds a batch" in str(e), e
+else:
+    sys.exit("second __init__ accepted")
+assert s.step(np.zeros((2, 3)), None, 1, True) == 0
+for make in (lambda: ext.Stepper.__new__(ext.Stepper), None):
+    if make is None:
+        t = ext.Stepper.__new__(ext.Stepper)
+        try:
+            t.__init__(*bad)
+        except ValueError:
+            pass
+    else:
+        t = make()
+    for call in (lambda: t.step(np.zeros((2, 3)), None, 1, True), lambda: t.advance(1)):
+        try:
+            call()
+        except RuntimeError as e:
+            assert "holds no batch" in str(e), e
+        else:
+            sys.exit("a Stepper without a batch stepped")
+print("ok")
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert out.stdout.strip().endswith("ok")

@@ -30,7 +30,10 @@ from tripod.sim import events as ev
 from tripod.sim.conditions import plant_parameters
 from tripod.sim.events import PlantEvent
 
-__all__ = ["BatchPlant", "PlantRowFactory", "max_threads"]
+__all__ = ["BatchPlant", "PlantRowFactory", "max_threads", "check_substeps", "MAX_SUBSTEPS"]
+
+#: The most steps one call may take (the compiled step counts them in a C int).
+MAX_SUBSTEPS = 2**31 - 1
 
 _NQ = 16
 # The attributes whose arrays the compiled step reads or writes: rebinding one drops the
@@ -38,6 +41,15 @@ _NQ = 16
 _STEP_ARRAYS = frozenset({"n", "dt", "threads", "rows", "q", "v", "t", "voltages",
                           "servo_targets", "event", "event_real", "event_index",
                           "saturation_count", "steps", "last_forces", "last_servo_torques"})
+
+
+def check_substeps(n_substeps) -> None:
+    """Refuse a number of steps per call that is not an integer in [1, :data:`MAX_SUBSTEPS`]
+    (ParameterError)."""
+    if not (isinstance(n_substeps, (int, np.integer)) and not isinstance(n_substeps, bool)
+            and 1 <= n_substeps <= MAX_SUBSTEPS):
+        raise ParameterError(f"n_substeps must be an integer in [1, {MAX_SUBSTEPS}], "
+                             f"got {n_substeps!r}")
 
 
 def max_threads() -> int:
@@ -232,7 +244,9 @@ class BatchPlant:
         self.last_servo_torques[index] = 0.0
 
     def _check_command(self, voltages, servo_targets) -> tuple[np.ndarray, np.ndarray | None]:
-        u = np.asarray(voltages, dtype=float)
+        """The command checked, as float64 copies (a command is its values at the call, even
+        when it is one of the plants' own arrays)."""
+        u = np.array(voltages, dtype=float)
         if u.shape != (self.n, 3):
             raise ValueError(f"voltages must have shape ({self.n}, 3), got {u.shape}")
         if not np.all(np.isfinite(u)):
@@ -241,7 +255,7 @@ class BatchPlant:
                                       f"{u[k].tolist()}")
         if servo_targets is None:
             return u, None
-        tg = np.asarray(servo_targets, dtype=float)
+        tg = np.array(servo_targets, dtype=float)
         if tg.shape != (self.n, 3):
             raise ValueError(f"servo_targets must have shape ({self.n}, 3), got {tg.shape}")
         if not np.all(np.isfinite(tg)):
@@ -269,6 +283,7 @@ class BatchPlant:
 
         Raises:
             NonFiniteInputError, ValueError, JointLimitError: a bad command (names the plant).
+            ParameterError: ``n_substeps`` is not an integer in [1, :data:`MAX_SUBSTEPS`].
             PlantStoppedError: a plant stopped by an earlier event (reset it first), unless
                 ``check_stopped`` is False: then the stopped plants are left as they are.
         """
@@ -285,8 +300,7 @@ class BatchPlant:
             k = int(np.argmax(self.event != 0))
             raise PlantStoppedError(f"plant {k} stopped at t = {self.event_real[k, 0]:.4f} s "
                                     f"({self.events()[k]}); reset it first")
-        if not (isinstance(n_substeps, (int, np.integer)) and n_substeps >= 1):
-            raise ParameterError(f"n_substeps must be an integer >= 1, got {n_substeps!r}")
+        check_substeps(n_substeps)
         u, tg = self._check_command(voltages, servo_targets)
         if tg is not None:
             self.servo_targets[:] = tg

@@ -48,7 +48,7 @@ from tripod.model.polar import PolarForwardDynamics
 from tripod.model.robot import Tripod
 from tripod.model.servo import ServoModel
 from tripod.sim import events as ev
-from tripod.sim.batch import BatchPlant, PlantRowFactory
+from tripod.sim.batch import BatchPlant, PlantRowFactory, check_substeps
 from tripod.sim.conditions import plant_parameters
 from tripod.sim.events import PlantEvent
 
@@ -378,14 +378,13 @@ class Plant:
             ValueError: a command of the wrong size.
             JointLimitError: a servo target outside the servo range (the servo cannot be
                 commanded there; refused, not clamped).
-            ParameterError: ``n_substeps`` is not an integer >= 1.
+            ParameterError: ``n_substeps`` is not an integer in [1, 2**31 - 1].
             PlantStoppedError: the plant was stopped by an earlier event.
         """
         if self.event is not None:
             raise PlantStoppedError(f"the plant stopped at t = {self.event.t:.4f} s "
                                     f"({self.event.message}); call reset() first")
-        if not (isinstance(n_substeps, (int, np.integer)) and n_substeps >= 1):
-            raise ParameterError(f"n_substeps must be an integer >= 1, got {n_substeps!r}")
+        check_substeps(n_substeps)
         u = _finite3(voltages, "voltages")[0]
         if servo_targets is not None and self.has_servos:
             tg, values = _finite3(servo_targets, "servo_targets")

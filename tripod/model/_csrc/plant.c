@@ -6,7 +6,8 @@
  * tripod.closed_chain.integrators.rk4_step, the voltage-saturation count, the force averaging
  * and the events of tripod.sim.Plant (end-stop crossings with the same crossing-time rule, servo
  * range, loop residual above the tolerance, non-finite state, singular dynamics), in the same
- * order and with the same arithmetic as the Python plant.
+ * order of operations as the Python plant (the rounding may differ: setup.py builds with
+ * -freciprocal-math).
  *
  * Python interface (module tripod.model._ctripod), every array a C-contiguous float64 (int32
  * for the event outputs) buffer of the stated size, checked; a wrong buffer raises, never
@@ -40,6 +41,7 @@
 #include <Python.h>
 #include <math.h>
 #include <limits.h>
+#include <stdint.h>
 #include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -220,6 +222,18 @@ typedef struct {
     int held;
 } Buf;
 
+/* The item code of a buffer format in native byte order ("d", "<d" on a little-endian
+ * machine, "=d", "@d"), or NULL for a non-native byte order ("<d" on a big-endian machine, ">d"
+ * or "!d" on a little-endian one). */
+static const char* native_format(const char* f) {
+    const int one = 1;
+    const int little = *(const char*)&one == 1;
+    if (*f == '=' || *f == '@') return f + 1;
+    if (*f == '<') return little ? f + 1 : NULL;
+    if (*f == '>' || *f == '!') return little ? NULL : f + 1;
+    return f;
+}
+
 static int get_buf(PyObject* obj, Buf* b, int writable, char fmt, Py_ssize_t count,
                    const char* name) {
     int flags = PyBUF_C_CONTIGUOUS | PyBUF_FORMAT | (writable ? PyBUF_WRITABLE : 0);
@@ -229,10 +243,9 @@ static int get_buf(PyObject* obj, Buf* b, int writable, char fmt, Py_ssize_t cou
         return -1;
     }
     b->held = 1;
-    const char* f = b->view.format ? b->view.format : "B";
-    if (*f == '<' || *f == '=' || *f == '@') ++f;
+    const char* f = native_format(b->view.format ? b->view.format : "B");
     const Py_ssize_t size = fmt == 'd' ? 8 : 4;
-    if (f[0] != fmt || f[1] != '\0' || b->view.itemsize != size) {
+    if (f == NULL || f[0] != fmt || f[1] != '\0' || b->view.itemsize != size) {
         PyErr_Format(PyExc_TypeError, "%s must hold %s, got format '%s'", name,
                      fmt == 'd' ? "float64" : "int32", b->view.format ? b->view.format : "?");
         return -1;
@@ -438,11 +451,12 @@ static int stepper_init(Stepper* s, PyObject* args, PyObject* kwds) {
                           &o[B_PLF], &o[B_LIM], &dt, &threads, &o[B_EV], &o[B_EVR],
                           &o[B_EVI], &o[B_SAT], &o[B_F], &o[B_TQ], &o[B_STEPS]))
         return -1;
-    if (check_scalars(n, dt, threads)) return -1;
     if (s->held) {
-        release(s->bufs, NB);
-        s->held = 0;
+        /* a second __init__ would swap the buffers under a step running without the GIL */
+        PyErr_SetString(PyExc_TypeError, "this Stepper already holds a batch: build a new one");
+        return -1;
     }
+    if (check_scalars(n, dt, threads)) return -1;
     memset(s->bufs, 0, sizeof s->bufs);
     if (acquire_batch(o, n, 1, s->bufs)) return -1;
     s->held = 1;
@@ -460,9 +474,8 @@ static int fast_command(PyObject* obj, Py_ssize_t n, const double* limits, Py_bu
         PyErr_Clear();
         return 0;
     }
-    const char* f = view->format ? view->format : "B";
-    if (*f == '<' || *f == '=' || *f == '@') ++f;
-    int ok = f[0] == 'd' && f[1] == '\0' && view->itemsize == 8 && view->ndim == 2 &&
+    const char* f = native_format(view->format ? view->format : "B");
+    int ok = f != NULL && f[0] == 'd' && f[1] == '\0' && view->itemsize == 8 && view->ndim == 2 &&
              view->shape[0] == n && view->shape[1] == 3;
     const double* x = (const double*)view->buf;
     for (Py_ssize_t i = 0; ok && i < n; ++i) {
@@ -474,8 +487,13 @@ static int fast_command(PyObject* obj, Py_ssize_t n, const double* limits, Py_bu
     return ok;
 }
 
+static int overlaps(const void* a, const void* b, size_t bytes) {
+    const uintptr_t x = (uintptr_t)a, y = (uintptr_t)b;
+    return bytes > 0 && x < y + bytes && y < x + bytes;
+}
+
 static void copy_command(Py_buffer* view, double* dst, Py_ssize_t n) {
-    if (view->buf != dst) memcpy(dst, view->buf, (size_t)(3 * n) * sizeof(double));
+    memmove(dst, view->buf, (size_t)(3 * n) * sizeof(double));  /* may be the same buffer */
     PyBuffer_Release(view);
 }
 
@@ -483,6 +501,7 @@ static PyObject* stepper_step(Stepper* s, PyObject* const* args, Py_ssize_t narg
     if (nargs != 4)
         return PyErr_Format(PyExc_TypeError, "step takes 4 arguments (u, targets, n_sub, "
                             "check_stopped), got %zd", nargs);
+    if (!s->held) return PyErr_Format(PyExc_RuntimeError, "the Stepper holds no batch");
     Buf* bufs = s->bufs;
     const int check_stopped = PyObject_IsTrue(args[3]);
     if (check_stopped < 0) return NULL;
@@ -502,8 +521,17 @@ static PyObject* stepper_step(Stepper* s, PyObject* const* args, Py_ssize_t narg
         PyBuffer_Release(&vu);
         return PyLong_FromLong(STEP_CHECK);
     }
-    copy_command(&vu, D(B_U), s->n);
+    /* a command that shares memory with the other command's buffer (one of the batch's own
+     * arrays given as the other command) is left to the checked path, which copies both before
+     * writing either: a command is its values at the call */
+    const size_t bytes = (size_t)(3 * s->n) * sizeof(double);
+    if (has_tg && (overlaps(vu.buf, D(B_TG), bytes) || overlaps(vt.buf, D(B_U), bytes))) {
+        PyBuffer_Release(&vu);
+        PyBuffer_Release(&vt);
+        return PyLong_FromLong(STEP_CHECK);
+    }
     if (has_tg) copy_command(&vt, D(B_TG), s->n);
+    copy_command(&vu, D(B_U), s->n);
     Py_BEGIN_ALLOW_THREADS
     run_batch(bufs, s->n, (int)n_sub, s->dt, s->threads);
     Py_END_ALLOW_THREADS
@@ -511,6 +539,7 @@ static PyObject* stepper_step(Stepper* s, PyObject* const* args, Py_ssize_t narg
 }
 
 static PyObject* stepper_advance(Stepper* s, PyObject* arg) {
+    if (!s->held) return PyErr_Format(PyExc_RuntimeError, "the Stepper holds no batch");
     const long n_sub = PyLong_AsLong(arg);
     if (n_sub == -1 && PyErr_Occurred()) return NULL;
     if (n_sub < 1 || n_sub > INT_MAX)
