@@ -57,7 +57,8 @@ setup(
     ext_modules=[
         Extension(
             "tripod.model._ctripod",
-            sources=[os.path.join(CSRC, "plant.c"), os.path.join(CSRC, "tripod_gen.c")],
+            sources=[os.path.join(CSRC, f) for f in ("plant.c", "tripod_gen.c",
+                                                          "tripod_gen_v3.c")],
             include_dirs=[CSRC],
             extra_compile_args=(["-O3", *MATH_FLAGS, OPENMP_FLAG] if unix else ["/O2"]),
             extra_link_args=([OPENMP_FLAG] if unix else []),

@@ -3,6 +3,9 @@ from a model, the topology check, and the refusal of bad buffers (never a crash)
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import types
 
 import numpy as np
@@ -12,6 +15,7 @@ import tripod
 from tripod.exceptions import ParameterError
 from tripod.model import compiled as cm
 from tripod.model.servo import ServoModel
+from tripod.sim import BatchPlant
 
 ext = cm.extension()
 needs_ext = pytest.mark.skipif(ext is None, reason=f"compiled plant not built: "
@@ -119,3 +123,71 @@ def test_stepper_refuses_bad_scalars_and_buffers(row):
         ext.Stepper(-1, *bufs, 1e-3, 1, *([np.zeros(1)] * 7))
     with pytest.raises(ValueError, match="q must have 16 entries"):
         ext.Stepper(1, *bufs, 1e-3, 1, *([np.zeros(1)] * 7))
+
+
+@pytest.fixture
+def both_codes():
+    """The two builds of the generated code, or a skip where only the generic one runs; the
+    build in use is restored after the test."""
+    if ext is None or "x86-64-v3" not in cm.available_codes():
+        pytest.skip("one build only here (no x86-64-v3: another compiler or processor)")
+    before = cm.code()
+    yield ("generic", "x86-64-v3")
+    cm.set_code(before)
+
+
+def test_the_two_builds_agree(both_codes, row):
+    """The x86-64-v3 build (fused multiply-adds) and the generic one give the same accelerations
+    at random states, saturating voltages and targets to 1e-12 of the largest entry (a fused
+    multiply-add changes a rounding; 6e-16 is seen over 2.6k operations), and the same 3 s of
+    random-voltage periods to 1e-12 m and 1e-11 m/s (4e-16 and 1.4e-15 seen). A build that mapped
+    one function to another, or computed other physics, is off by orders more; one that did not
+    switch at all would round every acceleration alike."""
+    robot, r = row
+    rng = np.random.default_rng(2)
+    q0, v0 = robot.state_from_point([0.0347, 0.0696, 0.868], np.zeros(3), np.zeros(3))[:2]
+    differ = 0
+    for _ in range(50):
+        q = q0 + rng.normal(0.0, 1e-3, 16)
+        v = rng.normal(0.0, 0.2, 16)
+        u, tg = rng.uniform(-30.0, 30.0, 3), rng.uniform(-1.0, 1.0, 3)
+        out = []
+        for name in both_codes:
+            cm.set_code(name)
+            a, eff = np.zeros(16), np.zeros(6)
+            ext.accel(q, v, u, tg, r.p_tree, r.p_loops, r.p_plant, a, eff)
+            out.append(a)
+        assert np.abs(out[0] - out[1]).max() <= 1e-12 * np.abs(out[0]).max()
+        differ += not np.array_equal(out[0], out[1])
+    assert differ > 0  # the second build does run: some roundings change
+    ends = []
+    for name in both_codes:
+        cm.set_code(name)
+        batch = BatchPlant(1, r)
+        batch.reset(0, q0, v0)
+        volts = np.random.default_rng(1).uniform(-10.0, 10.0, (300, 1, 3))
+        for u in volts:
+            assert not batch.step(u, None, 10).any()
+        ends.append((batch.q.copy(), batch.v.copy()))
+    assert np.abs(ends[0][0] - ends[1][0]).max() <= 1e-12
+    assert np.abs(ends[0][1] - ends[1][1]).max() <= 1e-11
+
+
+def test_set_code_refuses_an_unknown_build():
+    if ext is None:
+        with pytest.raises(ParameterError, match="not available"):
+            cm.set_code("generic")
+        return
+    with pytest.raises(ParameterError, match="code must be one of"):
+        cm.set_code("avx512")
+    assert cm.code() in cm.available_codes()
+
+
+@needs_ext
+def test_the_environment_variable_selects_the_generic_build():
+    """TRIPOD_GENERIC_CODE=1 at import: the generic build, wherever the other one could run."""
+    env = {**os.environ, "TRIPOD_GENERIC_CODE": "1"}
+    out = subprocess.run([sys.executable, "-c", "from tripod.model import compiled; "
+                          "print(compiled.code())"], capture_output=True, text=True, env=env,
+                         timeout=120, check=True)
+    assert out.stdout.strip() == "generic"

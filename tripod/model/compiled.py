@@ -32,10 +32,11 @@ except ImportError as _exc:  # no compiler at install, or a stale build: the Pyt
 else:
     _IMPORT_ERROR = None
 
-__all__ = ["extension", "unavailable_reason", "EXTENSION_API", "nonzero_masks", "PlantRow",
-           "PlantLayout", "PLANT_CONSTANTS", "ReducedLayout", "ReducedRow", "reduced_layout",
-           "reduced_model", "reduced_inputs", "LIMITS", "layout", "polar_chain",
-           "reference_chains", "check_topology", "plant_inputs"]
+__all__ = ["extension", "unavailable_reason", "EXTENSION_API", "available_codes", "code",
+           "set_code", "nonzero_masks", "PlantRow", "PlantLayout", "PLANT_CONSTANTS",
+           "ReducedLayout", "ReducedRow", "reduced_layout", "reduced_model", "reduced_inputs",
+           "LIMITS", "layout", "polar_chain", "reference_chains", "check_topology",
+           "plant_inputs"]
 
 #: Joints shared by the full (cartesian) and the polar tree, in the polar tree's order.
 _SHARED = ("leg1_phi", "leg1_delta", "leg1_prismatic", "leg2_phi", "leg2_delta", "leg2_prismatic",
@@ -48,7 +49,7 @@ PLANT_CONSTANTS = ("r", "s", "u_max", "xi1", "xi2", "xi3", "stall", "no_load", "
                    "kd2", "kd3", "Kp", "Kd")
 #: The version of the extension's Python interface that this checkout calls
 #: (``TRIPOD_PLANT_API`` in ``plant.c``).
-EXTENSION_API = 2
+EXTENSION_API = 3
 #: Names of the event limits, in the order of the ``limits`` input of the plant step.
 LIMITS = ("l_min", "l_max", "servo_half_range", "constraint_tolerance", "l_E")
 
@@ -82,6 +83,37 @@ def unavailable_reason() -> str | None:
         return (f"the built extension has the layout {built}, this checkout {wanted}: rebuild "
                 "it (pip install -e .)")
     return None
+
+
+def available_codes() -> tuple[str, ...]:
+    """The builds of the generated functions this machine can run: ``"generic"`` (any
+    processor), and ``"x86-64-v3"`` (AVX2 and fused multiply-adds, built by GCC 11 or later on
+    x86-64) when the processor has them; ``()`` without the extension."""
+    ext = extension()
+    return tuple(ext.available_codes()) if ext is not None else ()
+
+
+def code() -> str | None:
+    """The build in use (the fastest available at import, ``"generic"`` when the environment
+    variable ``TRIPOD_GENERIC_CODE`` is set to a non-empty value other than ``0``), or ``None``
+    without the extension. The builds differ by rounding only."""
+    ext = extension()
+    return ext.code() if ext is not None else None
+
+
+def set_code(name: str) -> str:
+    """Use the build ``name`` of :func:`available_codes` from now on (not while a step runs in
+    another thread); returns the previous one.
+
+    Raises:
+        ParameterError: no extension, or ``name`` is not available here.
+    """
+    ext = extension()
+    if ext is None:
+        raise ParameterError(f"the compiled plant is not available: {unavailable_reason()}")
+    if name not in ext.available_codes():
+        raise ParameterError(f"code must be one of {ext.available_codes()}, got {name!r}")
+    return ext.set_code(name)
 
 
 @functools.lru_cache(maxsize=32)

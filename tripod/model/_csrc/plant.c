@@ -41,6 +41,7 @@
 #include <Python.h>
 #include <math.h>
 #include <limits.h>
+#include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
 #ifdef _OPENMP
@@ -63,10 +64,62 @@ int tripod_compensating(const double** arg, double** res, casadi_int* iw, double
 int tripod_compensating_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int* sz_iw,
                              casadi_int* sz_w);
 
+typedef int (*GenFn)(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11 && \
+    !defined(_WIN32)
+#define TRIPOD_HAVE_V3 1
+/* tripod_gen_v3.c: the same functions built for x86-64-v3 */
+int tripod_v3_plant_accel(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_v3_residual(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_v3_reduced_id(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_v3_compensating(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+#endif
+
+/* The generated functions every call goes through: the generic build, or the x86-64-v3 one
+ * (set_code; chosen at import when the processor has AVX2 and FMA, unless the environment
+ * variable TRIPOD_GENERIC_CODE is set to a non-empty value other than 0). Set only with the GIL
+ * held and no step running. */
+static GenFn F_ACCEL = tripod_plant_accel, F_RESIDUAL = tripod_residual,
+             F_REDUCED_ID = tripod_reduced_id, F_COMPENSATING = tripod_compensating;
+static const char* CODE = "generic";
+
+static int v3_supported(void) {
+#ifdef TRIPOD_HAVE_V3
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+    return 0;
+#endif
+}
+
+/* Use the generic code ("generic") or the x86-64-v3 code ("x86-64-v3"); 0, or -1 when that
+ * code is not there (not built, or the processor lacks AVX2 or FMA). */
+static int use_code(const char* name) {
+    if (strcmp(name, "generic") == 0) {
+        F_ACCEL = tripod_plant_accel;
+        F_RESIDUAL = tripod_residual;
+        F_REDUCED_ID = tripod_reduced_id;
+        F_COMPENSATING = tripod_compensating;
+        CODE = "generic";
+        return 0;
+    }
+#ifdef TRIPOD_HAVE_V3
+    if (strcmp(name, "x86-64-v3") == 0 && v3_supported()) {
+        F_ACCEL = tripod_v3_plant_accel;
+        F_RESIDUAL = tripod_v3_residual;
+        F_REDUCED_ID = tripod_v3_reduced_id;
+        F_COMPENSATING = tripod_v3_compensating;
+        CODE = "x86-64-v3";
+        return 0;
+    }
+#endif
+    return -1;
+}
+
 #define NQ TRIPOD_NQ
 /* The version of this module's Python interface, checked by tripod.model.compiled (a build of
- * older sources is then refused as stale): 2 added the Stepper. */
-#define TRIPOD_PLANT_API 2
+ * older sources is then refused as stale): 2 added the Stepper, 3 the x86-64-v3 build. */
+#define TRIPOD_PLANT_API 3
 enum { EV_NONE = 0, EV_END_STOP, EV_SERVO_RANGE, EV_CONSTRAINT, EV_NON_FINITE, EV_SINGULAR };
 
 /* Work doubles of a generated function call: each thread keeps one array on its stack; the
@@ -92,7 +145,7 @@ static int accel(const Params* P, const double* q, const double* v, const double
     double pivot = 0.0;
     const double* arg[7] = {q, v, u, tg, P->p_tree, P->p_loops, P->p_plant};
     double* res[3] = {a, eff, &pivot};
-    tripod_plant_accel(arg, res, NULL, w, 0);
+    F_ACCEL(arg, res, NULL, w, 0);
     return !(pivot > 0.0);
 }
 
@@ -100,7 +153,7 @@ static double constraint_violation(const Params* P, const double* q, double* w) 
     double phi[TRIPOD_N_RESIDUAL];
     const double* arg[3] = {q, P->p_tree_full, P->p_loops_full};
     double* res[1] = {phi};
-    tripod_residual(arg, res, NULL, w, 0);
+    F_RESIDUAL(arg, res, NULL, w, 0);
     phi[TRIPOD_N_RESIDUAL - 1] *= P->limits[TRIPOD_LIM_L_E];  /* f10 as the shift of E, m */
     double m = 0.0;
     for (int i = 0; i < TRIPOD_N_RESIDUAL; ++i) {
@@ -285,7 +338,7 @@ static PyObject* py_accel(PyObject* self, PyObject* args) {
     double pivot = 0.0;
     const double* arg[7] = {D(0), D(1), D(2), D(3), D(4), D(5), D(6)};
     double* res[3] = {D(7), D(8), &pivot};
-    tripod_plant_accel(arg, res, NULL, w, 0);
+    F_ACCEL(arg, res, NULL, w, 0);
     release(bufs, 9);
     return PyFloat_FromDouble(pivot);
 }
@@ -304,7 +357,7 @@ static PyObject* py_residual(PyObject* self, PyObject* args) {
     double w[WORK_MAX];
     const double* arg[3] = {D(0), D(1), D(2)};
     double* res[1] = {D(3)};
-    tripod_residual(arg, res, NULL, w, 0);
+    F_RESIDUAL(arg, res, NULL, w, 0);
     release(bufs, 4);
     Py_RETURN_NONE;
 }
@@ -600,7 +653,7 @@ static PyObject* py_reduced_id_batch(PyObject* self, PyObject* args) {
         const double* arg[6] = {D(0) + i * per[0], D(1) + i * per[1], D(2) + i * per[2],
                                 D(3) + i * per[3], D(4) + i * per[4], D(5) + i * per[5]};
         double* res[1] = {D(6) + 3 * i};
-        tripod_reduced_id(arg, res, NULL, w, 0);
+        F_REDUCED_ID(arg, res, NULL, w, 0);
     }
     Py_END_ALLOW_THREADS
     release(bufs, 7);
@@ -636,12 +689,31 @@ static PyObject* py_compensating_batch(PyObject* self, PyObject* args) {
         const double* arg[8] = {D(0) + 3 * i, D(1) + 3 * i, D(2) + 9 * i, D(3) + 9 * i, D(4),
                                 D(5), D(6), D(7)};
         double* res[2] = {D(8) + 3 * i, &ok};
-        tripod_compensating(arg, res, NULL, w, 0);
+        F_COMPENSATING(arg, res, NULL, w, 0);
         I(9)[i] = ok != 0.0;
     }
     Py_END_ALLOW_THREADS
     release(bufs, 10);
     Py_RETURN_NONE;
+}
+
+static PyObject* py_code(PyObject* self, PyObject* noargs) {
+    return PyUnicode_FromString(CODE);
+}
+
+static PyObject* py_codes(PyObject* self, PyObject* noargs) {
+    return v3_supported() ? Py_BuildValue("(ss)", "generic", "x86-64-v3")
+                          : Py_BuildValue("(s)", "generic");
+}
+
+static PyObject* py_set_code(PyObject* self, PyObject* arg) {
+    const char* name = PyUnicode_AsUTF8(arg);
+    if (name == NULL) return NULL;
+    const char* previous = CODE;
+    if (use_code(name) != 0)
+        return PyErr_Format(PyExc_ValueError, "code must be one of available_codes() (here: %s), "
+                            "got '%s'", v3_supported() ? "generic, x86-64-v3" : "generic", name);
+    return PyUnicode_FromString(previous);
 }
 
 static PyObject* py_openmp(PyObject* self, PyObject* noargs) {
@@ -660,6 +732,12 @@ static PyMethodDef methods[] = {
      "Voltages of the compensating law (reduced model) for n plants, GIL released."},
     {"reduced_id_batch", py_reduced_id_batch, METH_VARARGS,
      "Rod forces of the reduced model's inverse dynamics for n states, GIL released."},
+    {"code", py_code, METH_NOARGS,
+     "The build of the generated functions in use: 'generic' or 'x86-64-v3'."},
+    {"available_codes", py_codes, METH_NOARGS,
+     "The builds this module and processor can run ('generic', and 'x86-64-v3' with AVX2+FMA)."},
+    {"set_code", py_set_code, METH_O,
+     "set_code(name) -> the previous name: use that build (not while a step runs)."},
     {"openmp_processors", py_openmp, METH_NOARGS,
      "Processors OpenMP sees, or 0 when the module was built without OpenMP."},
     {NULL, NULL, 0, NULL}};
@@ -682,6 +760,9 @@ PyMODINIT_FUNC PyInit__ctripod(void) {
                      WORK_MAX);
         return NULL;
     }
+    const char* generic = getenv("TRIPOD_GENERIC_CODE");
+    if (!(generic != NULL && generic[0] != '\0' && strcmp(generic, "0") != 0))
+        use_code("x86-64-v3");  /* stays generic when not available */
     if (PyType_Ready(&StepperType) < 0) return NULL;
     PyObject* m = PyModule_Create(&module);
     if (m == NULL) return NULL;
