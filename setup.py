@@ -1,7 +1,9 @@
 """Build of the optional C extension ``tripod.model._ctripod`` (the compiled plant).
 
 Everything else is declared in ``pyproject.toml``. The extension is plain C (the generated
-``tripod/model/_csrc/tripod_gen.c`` and the hand-written ``plant.c``, Python's C API only: no
+``tripod/model/_csrc/tripod_gen.c``, compiled a second time with AVX2 and FMA by
+``tripod_gen_avx2.c`` where GCC 11+ targets x86-64, and the hand-written ``plant.c``; Python's
+C API only: no
 Pinocchio, Eigen, CMake or numpy headers at build time). OpenMP is used when the compiler has
 it. When no C compiler works the install still succeeds, without the extension: the build prints
 why, and ``tripod.sim.Plant`` then runs the Python plant with one warning naming the reason.
@@ -22,8 +24,11 @@ OPENMP_FLAG = "-fopenmp"
 # shared), and a division by a value used several times may become a multiplication by its
 # reciprocal (the generated solves divide many entries by one pivot or determinant). The
 # second changes results by rounding only: the equality tests against the Python plant
-# (1e-9) hold with margin (docs/compiled_plant.md, "The build").
-MATH_FLAGS = ("-fno-math-errno", "-freciprocal-math")
+# (1e-9) hold with margin (docs/compiled_plant.md, "The build"). -ffp-contract=fast (GCC's
+# default outside ISO mode, stated so that CFLAGS=-std=c11 cannot drop it) lets the AVX2+FMA
+# build of tripod_gen_avx2.c fuse multiplies and adds; the generic build has no FMA to fuse
+# with.
+MATH_FLAGS = ("-fno-math-errno", "-freciprocal-math", "-ffp-contract=fast")
 
 
 class OptionalBuildExt(build_ext):
@@ -58,7 +63,7 @@ setup(
         Extension(
             "tripod.model._ctripod",
             sources=[os.path.join(CSRC, f) for f in ("plant.c", "tripod_gen.c",
-                                                          "tripod_gen_v3.c")],
+                                                          "tripod_gen_avx2.c")],
             include_dirs=[CSRC],
             extra_compile_args=(["-O3", *MATH_FLAGS, OPENMP_FLAG] if unix else ["/O2"]),
             extra_link_args=([OPENMP_FLAG] if unix else []),

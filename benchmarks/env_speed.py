@@ -15,10 +15,12 @@ Rows (``--json`` writes them as a list of dicts with the keys ``runner``, ``mode
 * ``reacher``: gymnasium's ``Reacher-v5`` (MuJoCo), when ``mujoco`` is installed (the
   ``[mujoco]`` extra);
 * ``plant`` and ``mujoco_same_mechanism``: physics steps per second of the tripod's compiled
-  plant (one plant; a batch of 64 on one thread, MuJoCo's thread count; the batch on every
-  thread) against MuJoCo stepping the same mechanism
-  (:func:`tripod.model.mjcf.mjcf_text`: three ``connect`` equalities, RK4, 1 ms) with its
-  default ``solref`` and a stiff one (0.002 s), random voltages held 10 steps
+  plant (one plant, with each build of the generated code this machine runs, the row's
+  ``code``: :func:`tripod.model.compiled.available_codes`; a batch of 64 on one thread,
+  MuJoCo's thread count; the batch on every thread, both with the default build) against
+  MuJoCo stepping the same mechanism (:func:`tripod.model.mjcf.mjcf_text`: three ``connect``
+  equalities, RK4, 1 ms) with its default ``solref`` and a stiff one (0.002 s), random
+  voltages held 10 steps
   (:func:`physics_speeds`: the runners in alternating turns, as the single envs); the
   largest loop gap |p_rod - p_M| over the run is printed beside each.
 
@@ -185,7 +187,9 @@ class PlantRun:
     measures the loop gap of plant 0 (the largest so far in :attr:`gap`, m); without it, the
     call is the physics and its bookkeeping only (the timed run)."""
 
-    def __init__(self, n_plants: int, threads: int, monitor: bool = False):
+    def __init__(self, n_plants: int, threads: int, monitor: bool = False,
+                 code: str | None = None):
+        self.code = code if code is not None else compiled.code()
         venv = PackagingVectorEnv(n_plants, threads=threads, action_mode="voltage")
         venv.reset(seed=0)
         self.plant, self.n = venv.plant, n_plants
@@ -195,6 +199,10 @@ class PlantRun:
         self._rows0 = compiled.PlantRow(*(getattr(self.plant.rows, f)[0]
                                           for f in compiled.PlantRow.__dataclass_fields__))
         self.monitor, self.gap = monitor, 0.0
+
+    def enter(self) -> None:
+        """Before a turn of calls: use this run's build of the generated code."""
+        compiled.set_code(self.code)
 
     def __call__(self) -> None:
         b = self.plant
@@ -235,6 +243,9 @@ class MujocoRun:
         self._u, self._k = _voltage_table(1), 0
         self.monitor, self.gap = monitor, 0.0
 
+    def enter(self) -> None:
+        """Before a turn of calls (nothing to choose)."""
+
     def _restart(self) -> None:
         self.d.qpos[:], self.d.qvel[:] = self._qp, self._vp
         mujoco.mj_forward(self.m, self.d)
@@ -269,11 +280,13 @@ def physics_speeds(runs: list, monitors: list, seconds: float, turns: int = 20
         RuntimeError: a twin did not end in its run's state (then its gap is not the run's).
     """
     for run in runs:
+        run.enter()
         for _ in range(3):
             run()
     counts, times = [3] * len(runs), [0.0] * len(runs)
     for _ in range(turns):
         for i, run in enumerate(runs):
+            run.enter()
             n, t0 = 0, time.perf_counter()
             while time.perf_counter() - t0 < seconds / turns:
                 run()
@@ -282,6 +295,7 @@ def physics_speeds(runs: list, monitors: list, seconds: float, turns: int = 20
             counts[i] += n
     out = []
     for run, twin, n, t in zip(runs, monitors, counts, times, strict=True):
+        twin.enter()
         for _ in range(n):
             twin()
         if not np.array_equal(twin.state(), run.state()):
@@ -312,18 +326,22 @@ def _measure(args) -> list[dict[str, Any]]:
             rows.append(_row("subproc", mode, 2, 1, subproc_speed(ENV_ID, args.seconds, 2, **kw)))
     if mujoco is not None:
         rows.append(_row("reacher", None, 1, 1, single_env_speed("Reacher-v5", args.seconds)))
-    # one plant per call; a batch on one thread (MuJoCo's thread count: the per-core rate); the
-    # batch on every thread
-    plants = tuple(dict.fromkeys(((1, 1), (64, 1), (64, threads[-1]))))
+    # one plant per call with each build of the generated code (the default first); a batch on
+    # one thread (MuJoCo's thread count: the per-core rate); the batch on every thread
+    default = compiled.code()
+    codes = [default] + [c for c in compiled.available_codes() if c != default]
+    plants = tuple(dict.fromkeys([(1, 1, c) for c in codes]
+                                 + [(64, 1, default), (64, threads[-1], default)]))
     solrefs = (("default solref", None), ("solref 0.002 1", (0.002, 1.0))) if mujoco else ()
 
     def runs(monitor: bool) -> list:
-        return ([PlantRun(n, th, monitor) for n, th in plants]
+        return ([PlantRun(n, th, monitor, code) for n, th, code in plants]
                 + [MujocoRun(solref, monitor) for _, solref in solrefs])
 
     speeds = physics_speeds(runs(False), runs(True), args.seconds)
-    for (n, th), (sps, gap) in zip(plants, speeds[:len(plants)], strict=True):
-        rows.append({**_row("plant", None, n, th, sps), "loop_gap_m": gap})
+    compiled.set_code(default)
+    for (n, th, code), (sps, gap) in zip(plants, speeds[:len(plants)], strict=True):
+        rows.append({**_row("plant", None, n, th, sps), "loop_gap_m": gap, "code": code})
     for (label, _), (sps, gap) in zip(solrefs, speeds[len(plants):], strict=True):
         rows.append({**_row("mujoco_same_mechanism", label, 1, 1, sps), "loop_gap_m": gap})
     return rows
@@ -383,6 +401,8 @@ def main(argv: list[str] | None = None) -> int:
         note = r.get("backend", "")
         if "loop_gap_m" in r:
             note = f"loop gap {r['loop_gap_m']:.1e} m"
+        if "code" in r:
+            note += f", {r['code']} build"
         if "ratio_to_mujoco_default" in r:
             note += f", x MuJoCo (default) {r['ratio_to_mujoco_default']}"
         print(f"| {r['runner']} | {r['mode'] or ''} | {r['n_envs']} | {r['threads']} | "

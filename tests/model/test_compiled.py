@@ -129,15 +129,15 @@ def test_stepper_refuses_bad_scalars_and_buffers(row):
 def both_codes():
     """The two builds of the generated code, or a skip where only the generic one runs; the
     build in use is restored after the test."""
-    if ext is None or "x86-64-v3" not in cm.available_codes():
-        pytest.skip("one build only here (no x86-64-v3: another compiler or processor)")
+    if ext is None or "avx2-fma" not in cm.available_codes():
+        pytest.skip("one build only here (no AVX2+FMA build: another compiler or processor)")
     before = cm.code()
-    yield ("generic", "x86-64-v3")
+    yield ("generic", "avx2-fma")
     cm.set_code(before)
 
 
 def test_the_two_builds_agree(both_codes, row):
-    """The x86-64-v3 build (fused multiply-adds) and the generic one give the same accelerations
+    """The AVX2+FMA build (fused multiply-adds) and the generic one give the same accelerations
     at random states, saturating voltages and targets to 1e-12 of the largest entry (a fused
     multiply-add changes a rounding; 6e-16 is seen over 2.6k operations), and the same 3 s of
     random-voltage periods to 1e-12 m and 1e-11 m/s (4e-16 and 1.4e-15 seen). A build that mapped
@@ -191,3 +191,37 @@ def test_the_environment_variable_selects_the_generic_build():
                           "print(compiled.code())"], capture_output=True, text=True, env=env,
                          timeout=120, check=True)
     assert out.stdout.strip() == "generic"
+
+
+def test_the_two_builds_agree_on_the_controller_functions(both_codes):
+    """The other two generated functions under both builds: the reduced model's inverse
+    dynamics (rod forces of consistent states on the move) and the compensating law of the
+    batch controller (voltages of 64 readings off the programme), to 1e-12 of the largest
+    value, and not bit for bit everywhere (the second build runs)."""
+    from tripod.control.compensating_batch import BatchCompensatingController  # noqa: PLC0415
+    from tripod.parameters import Parameters  # noqa: PLC0415
+    from tripod.trajectories import PackagingParabola  # noqa: PLC0415
+
+    robot = tripod.Tripod("reduced")
+    red = cm.reduced_inputs(robot)
+    rng = np.random.default_rng(4)
+    forces, volts = [], []
+    states = [robot.state_from_point([0.0347 + dx, 0.0696, 0.868], rng.normal(0, 0.05, 3),
+                                     rng.normal(0, 0.5, 3)) for dx in np.linspace(0, 0.05, 8)]
+    q, v, a = (np.ascontiguousarray([s[i] for s in states]) for i in range(3))
+    move = PackagingParabola.from_params(Parameters())
+    for name in both_codes:
+        cm.set_code(name)
+        F = np.zeros((8, 3))
+        ext.reduced_id_batch(8, q, v, a, np.tile(red.p_tree, (8, 1)), np.tile(red.p_loops, (8, 1)),
+                             np.tile(red.xi, (8, 1)), F, 1)
+        forces.append(F)
+        bc = BatchCompensatingController(move)
+        k = np.random.default_rng(0).integers(0, bc.n_steps + 1, 64)
+        grid_l, grid_dl, _ = bc.programme(k)
+        u, _, ok = bc(k, grid_l + 1e-3, grid_dl + 1e-2)
+        assert ok.all()
+        volts.append(u)
+    for x, y in (forces, volts):
+        assert np.abs(x - y).max() <= 1e-12 * np.abs(x).max()
+    assert not (np.array_equal(*forces) and np.array_equal(*volts))

@@ -87,7 +87,7 @@ def unavailable_reason() -> str | None:
 
 def available_codes() -> tuple[str, ...]:
     """The builds of the generated functions this machine can run: ``"generic"`` (any
-    processor), and ``"x86-64-v3"`` (AVX2 and fused multiply-adds, built by GCC 11 or later on
+    processor), and ``"avx2-fma"`` (AVX2 and fused multiply-adds, built by GCC 11 or later on
     x86-64) when the processor has them; ``()`` without the extension."""
     ext = extension()
     return tuple(ext.available_codes()) if ext is not None else ()

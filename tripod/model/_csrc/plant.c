@@ -65,17 +65,17 @@ int tripod_compensating_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int*
                              casadi_int* sz_w);
 
 typedef int (*GenFn)(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11 && \
-    !defined(_WIN32)
-#define TRIPOD_HAVE_V3 1
-/* tripod_gen_v3.c: the same functions built for x86-64-v3 */
-int tripod_v3_plant_accel(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_v3_residual(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_v3_reduced_id(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_v3_compensating(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__INTEL_COMPILER) && __GNUC__ >= 11 && !defined(_WIN32)
+#define TRIPOD_HAVE_AVX2 1
+/* tripod_gen_avx2.c: the same functions built with AVX2 and FMA */
+int tripod_avx2_plant_accel(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_avx2_residual(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_avx2_reduced_id(const double** arg, double** res, casadi_int* iw, double* w, int mem);
+int tripod_avx2_compensating(const double** arg, double** res, casadi_int* iw, double* w, int mem);
 #endif
 
-/* The generated functions every call goes through: the generic build, or the x86-64-v3 one
+/* The generated functions every call goes through: the generic build, or the AVX2+FMA one
  * (set_code; chosen at import when the processor has AVX2 and FMA, unless the environment
  * variable TRIPOD_GENERIC_CODE is set to a non-empty value other than 0). Set only with the GIL
  * held and no step running. */
@@ -83,8 +83,8 @@ static GenFn F_ACCEL = tripod_plant_accel, F_RESIDUAL = tripod_residual,
              F_REDUCED_ID = tripod_reduced_id, F_COMPENSATING = tripod_compensating;
 static const char* CODE = "generic";
 
-static int v3_supported(void) {
-#ifdef TRIPOD_HAVE_V3
+static int avx2_supported(void) {
+#ifdef TRIPOD_HAVE_AVX2
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #else
@@ -92,7 +92,7 @@ static int v3_supported(void) {
 #endif
 }
 
-/* Use the generic code ("generic") or the x86-64-v3 code ("x86-64-v3"); 0, or -1 when that
+/* Use the generic code ("generic") or the AVX2+FMA code ("avx2-fma"); 0, or -1 when that
  * code is not there (not built, or the processor lacks AVX2 or FMA). */
 static int use_code(const char* name) {
     if (strcmp(name, "generic") == 0) {
@@ -103,13 +103,13 @@ static int use_code(const char* name) {
         CODE = "generic";
         return 0;
     }
-#ifdef TRIPOD_HAVE_V3
-    if (strcmp(name, "x86-64-v3") == 0 && v3_supported()) {
-        F_ACCEL = tripod_v3_plant_accel;
-        F_RESIDUAL = tripod_v3_residual;
-        F_REDUCED_ID = tripod_v3_reduced_id;
-        F_COMPENSATING = tripod_v3_compensating;
-        CODE = "x86-64-v3";
+#ifdef TRIPOD_HAVE_AVX2
+    if (strcmp(name, "avx2-fma") == 0 && avx2_supported()) {
+        F_ACCEL = tripod_avx2_plant_accel;
+        F_RESIDUAL = tripod_avx2_residual;
+        F_REDUCED_ID = tripod_avx2_reduced_id;
+        F_COMPENSATING = tripod_avx2_compensating;
+        CODE = "avx2-fma";
         return 0;
     }
 #endif
@@ -118,7 +118,7 @@ static int use_code(const char* name) {
 
 #define NQ TRIPOD_NQ
 /* The version of this module's Python interface, checked by tripod.model.compiled (a build of
- * older sources is then refused as stale): 2 added the Stepper, 3 the x86-64-v3 build. */
+ * older sources is then refused as stale): 2 added the Stepper, 3 the AVX2+FMA build. */
 #define TRIPOD_PLANT_API 3
 enum { EV_NONE = 0, EV_END_STOP, EV_SERVO_RANGE, EV_CONSTRAINT, EV_NON_FINITE, EV_SINGULAR };
 
@@ -702,7 +702,7 @@ static PyObject* py_code(PyObject* self, PyObject* noargs) {
 }
 
 static PyObject* py_codes(PyObject* self, PyObject* noargs) {
-    return v3_supported() ? Py_BuildValue("(ss)", "generic", "x86-64-v3")
+    return avx2_supported() ? Py_BuildValue("(ss)", "generic", "avx2-fma")
                           : Py_BuildValue("(s)", "generic");
 }
 
@@ -712,7 +712,7 @@ static PyObject* py_set_code(PyObject* self, PyObject* arg) {
     const char* previous = CODE;
     if (use_code(name) != 0)
         return PyErr_Format(PyExc_ValueError, "code must be one of available_codes() (here: %s), "
-                            "got '%s'", v3_supported() ? "generic, x86-64-v3" : "generic", name);
+                            "got '%s'", avx2_supported() ? "generic, avx2-fma" : "generic", name);
     return PyUnicode_FromString(previous);
 }
 
@@ -733,9 +733,9 @@ static PyMethodDef methods[] = {
     {"reduced_id_batch", py_reduced_id_batch, METH_VARARGS,
      "Rod forces of the reduced model's inverse dynamics for n states, GIL released."},
     {"code", py_code, METH_NOARGS,
-     "The build of the generated functions in use: 'generic' or 'x86-64-v3'."},
+     "The build of the generated functions in use: 'generic' or 'avx2-fma'."},
     {"available_codes", py_codes, METH_NOARGS,
-     "The builds this module and processor can run ('generic', and 'x86-64-v3' with AVX2+FMA)."},
+     "The builds this module and processor can run ('generic', and 'avx2-fma' with AVX2+FMA)."},
     {"set_code", py_set_code, METH_O,
      "set_code(name) -> the previous name: use that build (not while a step runs)."},
     {"openmp_processors", py_openmp, METH_NOARGS,
@@ -762,7 +762,7 @@ PyMODINIT_FUNC PyInit__ctripod(void) {
     }
     const char* generic = getenv("TRIPOD_GENERIC_CODE");
     if (!(generic != NULL && generic[0] != '\0' && strcmp(generic, "0") != 0))
-        use_code("x86-64-v3");  /* stays generic when not available */
+        use_code("avx2-fma");  /* stays generic when not available */
     if (PyType_Ready(&StepperType) < 0) return NULL;
     PyObject* m = PyModule_Create(&module);
     if (m == NULL) return NULL;
