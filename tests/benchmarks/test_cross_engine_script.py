@@ -2,30 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
 
-
-def _module():
-    spec = importlib.util.spec_from_file_location("cross_engine",
-                                                  ROOT / "benchmarks" / "cross_engine.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_mujoco_feedforward_run_on_the_exported_model(tmp_path):
+def test_mujoco_feedforward_run_on_the_exported_model(tmp_path, load_script):
     """The open-loop run in MuJoCo with the stiff closures: the whole move, the closures open
     (soft constraints) but by far less than with the default solref, and M within a tenth of a
     millimetre of the programme (measured 0.026 mm RMS, 0.020 mm gap: docs/mujoco.md; the
     bounds leave 4x and 2.5x for other MuJoCo releases, and fail if the rods' back-EMF went
     missing: the feed-forward's s dl/dt / r then drives the rods hundreds of newtons too hard)."""
     pytest.importorskip("mujoco", reason="MuJoCo is not installed (the [mujoco] extra)")
-    ce = _module()
+    ce = load_script("cross_engine")
     stiff = ce.mujoco_run("feedforward", (0.002, 1.0), "stiff", 1, tmp_path)
     assert stiff["failed"] is None and stiff["steps"] == 3200 + 1000  # the move, the hold
     # at rest for a second the gap stays: a deflection of the soft closure, not a drift

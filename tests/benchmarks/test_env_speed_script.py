@@ -3,35 +3,23 @@ those are benchmarks, read as ratios in one run, never asserted)."""
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from tripod.model import compiled
 
-ROOT = Path(__file__).resolve().parents[2]
 pytestmark = pytest.mark.skipif(compiled.extension() is None,
                                 reason=f"compiled plant not built: {compiled.unavailable_reason()}")
 
 
-def _module():
-    spec = importlib.util.spec_from_file_location("env_speed",
-                                                  ROOT / "benchmarks" / "env_speed.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_physics_runs_per_build_replay_their_twins_and_hold_the_loops():
+def test_physics_runs_per_build_replay_their_twins_and_hold_the_loops(load_script):
     """One plant with each available build and a batch, timed briefly in alternating turns:
     each monitored twin ends in its timed run's state (else physics_speeds raises), and the
     plant's loops stay closed to 1e-9 m (measured ~1.5e-10 m;
     the constraint event would stop a plant at 1 mm, the Baumgarte terms keep it near
     round-off). With MuJoCo installed its default closures open by more than 0.1 mm (0.93 mm
     measured), the contrast the benchmark reports."""
-    es = _module()
+    es = load_script("env_speed")
     before = compiled.code()
     codes = compiled.available_codes()
     runs = [es.PlantRun(1, 1, code=c) for c in codes] + [es.PlantRun(4, 1)]

@@ -2,24 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
-from pathlib import Path
-
 from tripod import benchmarking as bm
 
-ROOT = Path(__file__).resolve().parents[2]
 
-
-def _tracking_module():
-    spec = importlib.util.spec_from_file_location("tracking", ROOT / "benchmarks" / "tracking.py")
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def test_guard_passes_good_rows_and_flags_regressions():
+def test_guard_passes_good_rows_and_flags_regressions(load_script):
     """The guard accepts an RMS at the bound, rejects one above it and any failure."""
-    tracking = _tracking_module()
+    tracking = load_script("tracking")
 
     def row(rms, failures=0, condition="nominal"):
         return {"controller": "compensating-full", "condition": condition, "rms_mm": rms,
@@ -36,12 +24,12 @@ def test_guard_passes_good_rows_and_flags_regressions():
 
 
 
-def test_save_logs_writes_each_episode_of_a_cell(tmp_path):
+def test_save_logs_writes_each_episode_of_a_cell(tmp_path, load_script):
     """A cell run with a log folder writes one log per episode, whose RMS error of E is the
     episode's score, labelled with the controller, condition, period and spec."""
     from tripod.sim import load_log  # noqa: PLC0415
 
-    tracking = _tracking_module()
+    tracking = load_script("tracking")
     specs = bm.episodes("payload", 2, 0)
     _, _, scores, _, _, _ = tracking._run_cell("pd", "payload", specs, None, "compiled", 0.01,
                                                str(tmp_path))
