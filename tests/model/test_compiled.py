@@ -98,22 +98,15 @@ def test_bad_buffers_raise_instead_of_crashing(row, case):
 
 
 @needs_ext
-def test_step_batch_refuses_bad_scalars(row):
-    """n, n_sub, dt and threads out of range are refused before any work."""
-    _, r = row
-    with pytest.raises(ValueError, match="n_sub must be >= 1"):
-        ext.step_batch(1, *([np.zeros(1)] * 11), 0, 1e-3, 1, *([np.zeros(1)] * 7))
-    with pytest.raises(ValueError, match="dt must be in"):
-        ext.step_batch(1, *([np.zeros(1)] * 11), 1, 0.5, 1, *([np.zeros(1)] * 7))
-    with pytest.raises(ValueError, match="threads must be >= 1"):
-        ext.step_batch(1, *([np.zeros(1)] * 11), 1, 1e-3, 0, *([np.zeros(1)] * 7))
-
-
-@needs_ext
 def test_stepper_refuses_bad_scalars_and_buffers(row):
-    """The Stepper checks its batch like step_batch: scalars out of range and a buffer of the
-    wrong size are refused by name when it is built."""
+    """n, dt, threads out of range and a buffer of the wrong size are refused by name when a
+    Stepper is built, and n_sub out of range when it advances, before any work."""
     _, r = row
+    batch = BatchPlant(1, r)
+    steps = batch.steps.copy()
+    with pytest.raises(ValueError, match="n_sub must be in"):
+        batch._get_stepper().advance(0)
+    np.testing.assert_array_equal(batch.steps, steps)
     bufs = [np.zeros(1)] * 11
     with pytest.raises(ValueError, match="dt must be in"):
         ext.Stepper(1, *bufs, 0.5, 1, *([np.zeros(1)] * 7))

@@ -23,13 +23,11 @@
  *                      xi[3], u_out[n,3], ok_out[n] (int32), threads) -> None: the voltages
  *       of the compensating law with the reduced model (tripod.control.compensating_batch), the GIL
  *       released; the model's numbers are shared by the batch
- *   step_batch(n, q[n,16], v[n,16], t[n], u[n,3], targets[n,3], p_tree[n,..], p_loops[n,..],
- *              p_plant[n,..], p_tree_full[n,..], p_loops_full[n,..], limits[n,5], n_sub, dt,
- *              threads, event[n] (int32, in/out), event_real[n,3] (t, value, margin),
- *              event_index[n] (int32), saturations[n] (int32, in/out), forces[n,3],
- *              torques[n,3], steps[n] (int32, in/out)) -> None
- *
- *   Stepper(the arguments of step_batch but n_sub): a batch's buffers acquired once, with
+ *   Stepper(n, q[n,16], v[n,16], t[n], u[n,3], targets[n,3], p_tree[n,..], p_loops[n,..],
+ *           p_plant[n,..], p_tree_full[n,..], p_loops_full[n,..], limits[n,5], dt, threads,
+ *           event[n] (int32, in/out), event_real[n,3] (t, value, margin), event_index[n]
+ *           (int32), saturations[n] (int32, in/out), forces[n,3], torques[n,3], steps[n]
+ *           (int32, in/out)): a batch's buffers acquired once, with
  *       step(u, targets_or_None, n_sub, check_stopped) -> 0 stepped, 1 a plant is stopped,
  *       2 the command is not a checked-finite float64 (n, 3) array (nothing done), and
  *       advance(n_sub) (the commands already in the buffers); see Stepper below
@@ -48,6 +46,7 @@
 #include <omp.h>
 #endif
 
+#include "tripod_dispatch.h"
 #include "tripod_layout.h"
 
 typedef long long casadi_int;
@@ -65,15 +64,6 @@ int tripod_compensating_work(casadi_int* sz_arg, casadi_int* sz_res, casadi_int*
                              casadi_int* sz_w);
 
 typedef int (*GenFn)(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__INTEL_COMPILER) && __GNUC__ >= 11 && !defined(_WIN32)
-#define TRIPOD_HAVE_AVX2 1
-/* tripod_gen_avx2.c: the same functions built with AVX2 and FMA */
-int tripod_avx2_plant_accel(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_avx2_residual(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_avx2_reduced_id(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-int tripod_avx2_compensating(const double** arg, double** res, casadi_int* iw, double* w, int mem);
-#endif
 
 /* The generated functions every call goes through: the generic build, or the AVX2+FMA one
  * (set_code; chosen at import when the processor has AVX2 and FMA, unless the environment
@@ -376,12 +366,11 @@ static const char BATCH_FMT[NB] = {'d', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 'd', 
                                    'd', 'i', 'i', 'd', 'd', 'i'};
 
 /* The buffers of a batch (o in the order of the enum above), each checked for its format and
- * n times its per-plant size; the command buffers u and targets are writable when `command`
- * (a Stepper writes the commands it is given into them). On failure all are released. */
-static int acquire_batch(PyObject* const* o, Py_ssize_t n, int command, Buf* bufs) {
+ * n times its per-plant size; all but the plants' numbers (p_tree .. limits) writable (the
+ * Stepper writes the commands it is given into u and targets). On failure all are released. */
+static int acquire_batch(PyObject* const* o, Py_ssize_t n, Buf* bufs) {
     for (int k = 0; k < NB; ++k) {
-        const int writable = k == B_Q || k == B_V || k == B_T || k >= B_EV ||
-                             (command && (k == B_U || k == B_TG));
+        const int writable = k < B_PT || k > B_LIM;
         if (get_buf(o[k], &bufs[k], writable, BATCH_FMT[k], n * BATCH_PER[k], BATCH_NAMES[k])) {
             release(bufs, NB);
             return -1;
@@ -442,31 +431,10 @@ static void run_batch(Buf* bufs, Py_ssize_t n, int n_sub, double dt, int threads
     for (Py_ssize_t i = 0; i < n; ++i) run_plant(bufs, i, n_sub, dt);
 }
 
-static PyObject* py_step_batch(PyObject* self, PyObject* args) {
-    Py_ssize_t n;
-    int n_sub, threads;
-    double dt;
-    PyObject* o[NB];
-    if (!PyArg_ParseTuple(args, "nOOOOOOOOOOOidiOOOOOOO", &n, &o[B_Q], &o[B_V], &o[B_T],
-                          &o[B_U], &o[B_TG], &o[B_PT], &o[B_PL], &o[B_PP], &o[B_PTF],
-                          &o[B_PLF], &o[B_LIM], &n_sub, &dt, &threads, &o[B_EV], &o[B_EVR],
-                          &o[B_EVI], &o[B_SAT], &o[B_F], &o[B_TQ], &o[B_STEPS]))
-        return NULL;
-    if (n_sub < 1) return PyErr_Format(PyExc_ValueError, "n_sub must be >= 1, got %d", n_sub);
-    if (check_scalars(n, dt, threads)) return NULL;
-    Buf bufs[NB] = {0};
-    if (acquire_batch(o, n, 0, bufs)) return NULL;
-    Py_BEGIN_ALLOW_THREADS
-    run_batch(bufs, n, n_sub, dt, threads);
-    Py_END_ALLOW_THREADS
-    release(bufs, NB);
-    Py_RETURN_NONE;
-}
-
 /* ---------------------------------------------------------------------------------------- */
 /* Stepper: a batch's buffers acquired once                                                  */
 /* ---------------------------------------------------------------------------------------- */
-/* A Stepper holds the buffers of one batch (the arguments of step_batch but n_sub), so that a
+/* A Stepper holds the buffers of one batch (the arguments listed at the top), so that a
  * step parses four arguments instead of 22, and takes the command itself: step(u, targets,
  * n_sub, check_stopped) checks it (a C-contiguous float64 (n, 3) array, finite; targets within
  * each plant's servo range; n_sub a Python int >= 1), copies it into the batch's command
@@ -511,7 +479,7 @@ static int stepper_init(Stepper* s, PyObject* args, PyObject* kwds) {
     }
     if (check_scalars(n, dt, threads)) return -1;
     memset(s->bufs, 0, sizeof s->bufs);
-    if (acquire_batch(o, n, 1, s->bufs)) return -1;
+    if (acquire_batch(o, n, s->bufs)) return -1;
     s->held = 1;
     s->n = n;
     s->dt = dt;
@@ -618,7 +586,7 @@ static PyTypeObject StepperType = {
     .tp_flags = Py_TPFLAGS_DEFAULT,
     .tp_doc = "Stepper(n, q, v, t, u, targets, p_tree, p_loops, p_plant, p_tree_full, "
               "p_loops_full, limits, dt, threads, event, event_real, event_index, saturations, "
-              "forces, torques, steps): the buffers of a batch (as step_batch, without n_sub), "
+              "forces, torques, steps): the buffers of a batch, "
               "held until the Stepper is dropped",
     .tp_new = PyType_GenericNew,
     .tp_init = (initproc)stepper_init,
@@ -727,7 +695,6 @@ static PyObject* py_openmp(PyObject* self, PyObject* noargs) {
 static PyMethodDef methods[] = {
     {"accel", py_accel, METH_VARARGS, "One acceleration of the full plant (see plant.c)."},
     {"residual", py_residual, METH_VARARGS, "The closure rows of the full model."},
-    {"step_batch", py_step_batch, METH_VARARGS, "n_sub RK4 steps of n plants, GIL released."},
     {"compensating_batch", py_compensating_batch, METH_VARARGS,
      "Voltages of the compensating law (reduced model) for n plants, GIL released."},
     {"reduced_id_batch", py_reduced_id_batch, METH_VARARGS,
